@@ -1,0 +1,210 @@
+"""``bt-vla``: run an instruction against a scene, parse one, check and show behaviour trees.
+
+Exit codes of ``run`` (DESIGN.md): 0 acted, 3 asked for clarification, 4 refused for safety, 5 execution
+failed and the fail-safe ran, 2 bad input or usage, 1 internal error. With ``--json`` stdout holds the
+decision record alone; everything else goes to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import traceback
+from collections.abc import Sequence
+from pathlib import Path
+
+from bt_vla.errors import BtVlaError
+from bt_vla.record import EXIT_BAD_INPUT, EXIT_INTERNAL
+from bt_vla.resources import resolve_named, scenes_dir, trees_dir
+
+EPILOG = """\
+exit codes (run): 0 acted · 3 asked for clarification · 4 refused for safety ·
+5 execution failed, fail-safe ran · 2 bad input or usage · 1 internal error
+
+examples:
+  bt-vla run "pick up the red cup" --scene scenes/kitchen.yaml
+  bt-vla run "put the red cup on the tray" --scene kitchen --json
+  bt-vla parse "could you please pick up the small cup"
+  bt-vla check trees/
+  bt-vla show trees/pick_up.yaml
+"""
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="bt-vla",
+        description="Decide whether to act, ask or refuse for a language instruction in a perceived scene, "
+        "prove the plan on a real robot model, and run it as a safety-guarded behaviour tree.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+
+    run = sub.add_parser("run", help="decide and run an instruction against a scene",
+                         description="Decide and run INSTRUCTION against a scene file; prints a summary or, "
+                         "with --json, the decision record.", epilog=EPILOG,
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    run.add_argument("instruction", help='what the robot should do, e.g. "pick up the red cup"')
+    run.add_argument("--scene", required=True, help="scene file (YAML/JSON) or a bundled scene name (kitchen)")
+    run.add_argument("--robot", help="robot config name (panda) or path; default: the scene's robot, else panda")
+    run.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
+    run.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
+    run.add_argument("--json", action="store_true", help="print the decision record as JSON (stdout holds only it)")
+    run.add_argument("--trace", action="store_true", help="add the tick-by-tick trace to the summary")
+    run.add_argument("--debug", action="store_true", help="show Python tracebacks for internal errors")
+
+    parse = sub.add_parser("parse", help="print what an instruction is parsed into (the Intent)")
+    parse.add_argument("instruction")
+    parse.add_argument("--scene", help="scene whose nouns and attributes count as known words")
+    parse.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
+    parse.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
+    check = sub.add_parser("check", help="validate behaviour-tree files before running them")
+    check.add_argument("paths", nargs="*", help="tree files or folders (default: the bundled trees/)")
+    check.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
+    show = sub.add_parser("show", help="print a behaviour tree")
+    show.add_argument("tree", help="tree file or bundled tree name (pick_up)")
+    show.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
+    nodes = sub.add_parser("nodes", help="list the node types trees may use, with their parameters")
+    nodes.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+    return p
+
+
+def _version() -> str:
+    from bt_vla import __version__
+
+    return __version__
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        return {"run": _run, "parse": _parse, "check": _check, "show": _show, "nodes": _nodes}[args.command](args)
+    except BtVlaError as exc:
+        print(f"bt-vla: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("bt-vla: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # noqa: BLE001 - a bug: say so, without a traceback unless asked
+        if getattr(args, "debug", False):
+            traceback.print_exc()
+        print(f"bt-vla: internal error: {type(exc).__name__}: {exc}"
+              + ("" if getattr(args, "debug", False) else " (run with --debug for the traceback)"), file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+def _scene_path(value: str) -> Path:
+    return resolve_named(value, scenes_dir())
+
+
+def _run(args: argparse.Namespace) -> int:
+    from bt_vla.engine import Engine
+    from bt_vla.summary import format_summary
+
+    engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot)
+    scene = engine.load_scene(_scene_path(args.scene))
+    record = engine.run(args.instruction, scene)
+    if args.json:
+        sys.stdout.write(record.to_json() + "\n")
+    else:
+        print(format_summary(record, show_trace=args.trace))
+    return record.exit_code
+
+
+def _parse(args: argparse.Namespace) -> int:
+    from bt_vla.parser import Vocabulary, parse, scene_vocabulary
+    from bt_vla.rulebase import load_rules
+
+    rules = load_rules(args.rules)
+    vocabulary = Vocabulary()
+    if args.scene:
+        from bt_vla.scene import load_scene
+
+        vocabulary = scene_vocabulary(load_scene(_scene_path(args.scene), rules.lexicon.fixed_classes).objects)
+    parsed = parse(args.instruction, rules, vocabulary)
+    print(json.dumps(parsed.to_dict(), indent=2))
+    return 0
+
+
+def _check(args: argparse.Namespace) -> int:
+    from bt_vla.tree_loader import TreeLibrary
+
+    paths = [Path(p) for p in args.paths] or [trees_dir()]
+    failures = 0
+    checked = 0
+    for path in paths:
+        if path.is_dir():
+            results = TreeLibrary(path).check_all()
+            if not results:
+                print(f"{path}: no tree files (*.yaml) found", file=sys.stderr)
+                failures += 1
+        elif path.is_file():
+            results = {str(path): _check_one(path)}
+        else:
+            print(f"{path}: no such file or folder", file=sys.stderr)
+            failures += 1
+            continue
+        for file, problems in results.items():
+            checked += 1
+            if problems:
+                failures += 1
+                for problem in problems:
+                    print(problem)
+            else:
+                print(f"{file}: ok")
+    print(f"{checked} tree file(s) checked, {failures} with problems", file=sys.stderr)
+    return EXIT_BAD_INPUT if failures else 0
+
+
+def _check_one(path: Path) -> list[str]:
+    from bt_vla.errors import TreeLoadError
+    from bt_vla.tree_loader import TreeLibrary
+
+    try:
+        TreeLibrary(path.parent).get(path.stem)
+    except TreeLoadError as exc:
+        return exc.problems
+    return []
+
+
+def _show(args: argparse.Namespace) -> int:
+    import py_trees
+
+    from bt_vla.tree_loader import TreeLibrary
+
+    path = resolve_named(args.tree, trees_dir())
+    library = TreeLibrary(path.parent)
+    spec = library.get(path.stem)
+    print(f"{spec.name}: {spec.doc}")
+    for name, decl in spec.params.items():
+        req = "required" if decl.get("required") else f"default {decl.get('default')!r}"
+        print(f"  param {name} ({req}): {decl.get('doc', '')}")
+    root = library.build(spec.name, None, {p: f"${p}" for p in spec.params})
+    print(py_trees.display.unicode_tree(root) if "utf" in (sys.stdout.encoding or "").lower()
+          else py_trees.display.ascii_tree(root))
+    return 0
+
+
+def _nodes(args: argparse.Namespace) -> int:
+    from bt_vla.nodes.registry import all_specs
+
+    for name, spec in sorted(all_specs().items(), key=lambda kv: (kv[1].kind, kv[0])):
+        print(f"{name}  [{spec.kind}]  {spec.doc}")
+        for pname, param in spec.params.items():
+            flag = "required" if param.required else "optional"
+            choices = f" one of {', '.join(param.choices)};" if param.choices else ""
+            print(f"    {pname}: {param.type}, {flag};{choices} {param.doc}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,63 @@
+"""Per-run state shared by the nodes of one run: the world, the rules, and what the record collects.
+
+This replaces the process-global py_trees blackboard: every run gets a fresh ``RunContext``, so runs
+never leak into each other.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from bt_vla.confidence import Confidence
+from bt_vla.grasp import GraspCandidate
+from bt_vla.kinematics import IKSolver
+from bt_vla.rulebase import RuleBase
+from bt_vla.world import World
+
+
+@dataclass
+class PoseSolution:
+    pose: pin.SE3
+    q: np.ndarray
+    error: float
+    object_id: str | None = None
+
+
+@dataclass
+class RunContext:
+    world: World
+    rules: RuleBase
+    solver: IKSolver
+    confidence: Confidence | None = None
+    bindings: dict[str, str] = field(default_factory=dict)
+    poses: dict[str, PoseSolution] = field(default_factory=dict)
+    grasps: dict[str, tuple[tuple[float, ...], GraspCandidate, str, tuple[str, ...]]] = field(default_factory=dict)
+    place_goals: dict[str, np.ndarray] = field(default_factory=dict)
+    plan: list[dict[str, Any]] = field(default_factory=list)
+    safety: list[dict[str, Any]] = field(default_factory=list)
+    reasons: list[str] = field(default_factory=list)
+    violation: str | None = None
+    failsafe: str | None = None
+    errors: list[str] = field(default_factory=list)
+    question: str | None = None
+    requires_confirmation: bool = False
+    ik_ms: float = 0.0
+    tick: int = 0
+
+    def bound(self, symbol: str) -> str:
+        if symbol not in self.bindings:
+            raise KeyError(f"symbol {symbol!r} is not grounded yet (add a ground node before this one)")
+        return self.bindings[symbol]
+
+    def check(self, name: str, passed: bool, detail: str) -> None:
+        """Record a safety check; a failed one is a violation that makes the decision a refusal."""
+        entry = {"check": name, "passed": passed, "detail": detail}
+        if entry not in self.safety:  # a subtree re-proving what its caller proved adds nothing
+            self.safety.append(entry)
+        if not passed and self.violation is None:
+            self.violation = f"{name}: {detail}"
+            self.reasons.append(f"refused by safety rule '{name}': {detail}")

@@ -1,0 +1,229 @@
+"""Reference -> scene objects: every object is scored against the noun phrase, and the scores decide
+whether the reference picks out one object, several (ambiguous), or none.
+
+Scores are in [0, 1] and multiply: the noun sets the base (class > alias > category > generic word),
+colour and spatial relations must hold, size words favour the extreme object of its class, and attribute
+adjectives favour objects that have them. Perception confidence is kept apart (it is its own part of the
+overall confidence) but breaks ties when any fitting object will do.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bt_vla.intent import Reference, Relation
+from bt_vla.rulebase import Lexicon, Thresholds
+from bt_vla.scene import Scene, SceneObject
+
+_NEAR_M = 0.25
+_ON_TOLERANCE_M = 0.03
+
+
+@dataclass(frozen=True)
+class Candidate:
+    object_id: str
+    score: float
+    why: str
+
+    def to_dict(self) -> dict[str, object]:
+        return {"id": self.object_id, "score": round(self.score, 4), "why": self.why}
+
+
+@dataclass(frozen=True)
+class Grounding:
+    """How a reference fits the scene. ``status`` is unique | ambiguous | none."""
+
+    reference: Reference
+    status: str
+    chosen: str | None
+    candidates: tuple[Candidate, ...]   # every fitting object, best first
+    tied: tuple[str, ...]               # the ones the robot cannot choose between (ambiguous only)
+    confidence: float
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "reference": self.reference.text,
+            "status": self.status,
+            "chosen": self.chosen,
+            "candidates": [c.to_dict() for c in self.candidates],
+        }
+
+
+class Grounder:
+    def __init__(self, lexicon: Lexicon, thresholds: Thresholds):
+        self.lex = lexicon
+        self.t = thresholds
+
+    def ground(self, ref: Reference, scene: Scene, objects: dict[str, SceneObject] | None = None) -> Grounding:
+        objects = objects if objects is not None else {o.id: o for o in scene.objects}
+        scored = self.score_all(ref, list(objects.values()))
+        fitting = sorted(
+            (c for c in scored if c.score >= self.t.min_score),
+            key=lambda c: (-c.score, -objects[c.object_id].confidence, c.object_id),
+        )
+        if not fitting:
+            return Grounding(ref, "none", None, tuple(), (), 0.0)
+        best = fitting[0]
+        runner_up = fitting[1].score if len(fitting) > 1 else 0.0
+        if ref.indefinite:
+            # any fitting object will do: prefer the best fit, then the most confidently perceived
+            return Grounding(ref, "unique", best.object_id, tuple(fitting), (), best.score)
+        tied = tuple(c.object_id for c in fitting if c.score >= self.t.ambiguity_ratio * best.score)
+        if len(tied) > 1:
+            return Grounding(ref, "ambiguous", None, tuple(fitting), tied, best.score * (1 - runner_up / best.score / 2))
+        margin = 1.0 - 0.5 * (runner_up / best.score) ** 2
+        return Grounding(ref, "unique", best.object_id, tuple(fitting), (), best.score * margin)
+
+    # -- scoring -------------------------------------------------------------------------------
+    def score_all(self, ref: Reference, objects: list[SceneObject]) -> list[Candidate]:
+        base = [(obj, *self.noun_score(ref, obj)) for obj in objects]
+        candidates: list[Candidate] = []
+        for obj, score, why in base:
+            if score <= 0:
+                continue
+            parts = [why]
+            for color in ref.colors:
+                if obj.color is None:
+                    score *= 0.5
+                    parts.append(f"colour unknown (wanted {color})")
+                elif self.lex.colors.get(obj.color, obj.color) != color:
+                    score = 0.0
+                    parts.append(f"{obj.color} is not {color}")
+                else:
+                    parts.append(color)
+            for adjective in ref.adjectives:
+                if self._has_attribute(obj, adjective):
+                    parts.append(adjective)
+                else:
+                    score *= 0.4
+                    parts.append(f"not known to be {adjective}")
+            if ref.relation is not None and score > 0:
+                holds, detail = self.relation_holds(obj, ref.relation, objects)
+                parts.append(detail)
+                if not holds:
+                    score = 0.0
+            candidates.append(Candidate(obj.id, score, ", ".join(parts)))
+        if ref.sizes:
+            candidates = self._apply_sizes(ref, candidates, {o.id: o for o in objects})
+        return candidates
+
+    def noun_score(self, ref: Reference, obj: SceneObject) -> tuple[float, str]:
+        scores = self.t.noun_scores
+        if ref.noun is None or ref.noun in self.lex.generic_nouns or ref.noun == "object":
+            return scores["generic"], "any object"
+        said = {ref.noun, ref.noun_word or ref.noun}
+        canon = lambda w: self.lex.nouns.get((w,), w)  # noqa: E731
+        if obj.cls in said or canon(obj.cls) in said:
+            return scores["class"], f"is a {obj.cls}"
+        for alias in obj.aliases:
+            if alias in said or canon(alias) in said:
+                return scores["alias"], f"also called {alias}"
+        for category in obj.categories:
+            if category in said or canon(category) in said:
+                return scores["category"], f"is a kind of {category}"
+        return 0.0, "different noun"
+
+    def _has_attribute(self, obj: SceneObject, word: str) -> bool:
+        if word in obj.categories or word in obj.nouns:
+            return True
+        for key, value in obj.attributes.items():
+            if str(key).lower() == word and value is True:
+                return True
+            if isinstance(value, str) and word in value.lower().split():
+                return True
+        return False
+
+    def _apply_sizes(self, ref: Reference, candidates: list[Candidate], objects: dict[str, SceneObject]) -> list[Candidate]:
+        alive = [c for c in candidates if c.score > 0]
+        if len(alive) < 2:
+            return candidates
+        volumes = {c.object_id: objects[c.object_id].volume for c in alive}
+        out = []
+        for c in candidates:
+            if c.score <= 0:
+                out.append(c)
+                continue
+            score, parts = c.score, [c.why]
+            for size in ref.sizes:
+                end = next((e for w, (s, e) in self.lex.sizes.items() if s == size), "smallest")
+                extreme = min(volumes.values()) if end == "smallest" else max(volumes.values())
+                mine = volumes[c.object_id]
+                ratio = min(mine, extreme) / max(mine, extreme)
+                if ratio > 0.87:
+                    parts.append(f"{end} of its kind here")
+                else:
+                    score *= 0.4 + 0.4 * ratio
+                    parts.append(f"not the {end}")
+            out.append(Candidate(c.object_id, score, ", ".join(parts)))
+        return out
+
+    # -- relations -----------------------------------------------------------------------------
+    def relation_holds(self, obj: SceneObject, relation: Relation, objects: list[SceneObject]) -> tuple[bool, str]:
+        others = [o for o in objects if o.id != obj.id]
+        anchors = [c for c in self.score_all(relation.reference, others) if c.score >= self.t.min_score]
+        by_id = {o.id: o for o in others}
+        for anchor in sorted(anchors, key=lambda c: -c.score):
+            if _relation(obj, by_id[anchor.object_id], relation.kind):
+                return True, f"{relation.kind.replace('_', ' ')} {anchor.object_id}"
+        return False, f"not {relation.kind.replace('_', ' ')} {relation.reference.describe()}"
+
+
+def _relation(a: SceneObject, b: SceneObject, kind: str) -> bool:
+    pa, pb = np.array(a.position), np.array(b.position)
+    sa, sb = np.array(a.size), np.array(b.size)
+    overlap_xy = bool(np.all(np.abs(pa[:2] - pb[:2]) <= (sa[:2] + sb[:2]) / 2))
+    if kind == "on":
+        return overlap_xy and abs(a.bottom - b.top) <= _ON_TOLERANCE_M
+    if kind == "in":
+        return bool(np.all(np.abs(pa - pb) <= sb / 2))
+    if kind == "near":
+        gap = np.maximum(np.abs(pa - pb) - (sa + sb) / 2, 0)
+        return float(np.linalg.norm(gap)) <= _NEAR_M
+    if kind == "left_of":
+        return pa[1] > pb[1]
+    if kind == "right_of":
+        return pa[1] < pb[1]
+    if kind == "in_front_of":
+        return pa[0] < pb[0]
+    if kind == "behind":
+        return pa[0] > pb[0]
+    return False
+
+
+def describe_candidates(ids: tuple[str, ...], objects: dict[str, SceneObject]) -> list[str]:
+    """Phrases that tell the candidates apart: by label if that suffices, else by position."""
+    objs = [objects[i] for i in ids]
+    labels = [o.label() for o in objs]
+    if len(set(labels)) == len(labels):
+        return [f"the {label}" for label in labels]
+    ys = [o.position[1] for o in objs]
+    xs = [o.position[0] for o in objs]
+    spread_y, spread_x = max(ys) - min(ys), max(xs) - min(xs)
+    phrases = []
+    for o, label in zip(objs, labels, strict=True):
+        if spread_y >= spread_x:
+            if o.position[1] == max(ys):
+                where = "on the left"
+            elif o.position[1] == min(ys):
+                where = "on the right"
+            else:
+                where = "in the middle"
+        else:
+            if o.position[0] == min(xs):
+                where = "at the front"
+            elif o.position[0] == max(xs):
+                where = "at the back"
+            else:
+                where = "in the middle"
+        phrases.append(f"the {label} {where}")
+    if len(set(phrases)) < len(phrases):
+        phrases = [f"the {o.label()} at ({o.position[0]:.2f}, {o.position[1]:.2f})" for o in objs]
+    return phrases
+
+
+def join_or(phrases: list[str]) -> str:
+    if len(phrases) <= 1:
+        return "".join(phrases)
+    return ", ".join(phrases[:-1]) + " or " + phrases[-1]

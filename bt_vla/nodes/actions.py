@@ -1,0 +1,205 @@
+"""Action leaves: multi-tick motions of the simulated robot, each adding a step to the plan.
+
+Every action must sit under a ``safety`` decorator (the loader refuses trees where one does not).
+Motions interpolate joints linearly at ``velocity_scale`` of the URDF limits, one waypoint per tick.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from py_trees.common import Status
+
+from bt_vla.nodes.base import Leaf
+from bt_vla.nodes.registry import Param, register
+
+
+class Action(Leaf):
+    """Runs over several ticks along ``self.path_q`` (joint waypoints) or ``self.gripper_path``."""
+
+    def start(self) -> None:
+        self.waypoints: list[np.ndarray] = []
+        self.gripper_path: list[float] = []
+        self.prepare()
+        self.ctx.plan.append(self.plan_entry())
+
+    def prepare(self) -> None:
+        """Compute the waypoints; raise or set ``self.cannot`` to refuse."""
+
+    def plan_entry(self) -> dict[str, Any]:
+        q = self.waypoints[-1] if self.waypoints else self.ctx.world.q
+        return {
+            "action": self.node_type,
+            "target": self.plan_target(),
+            "params": {k: v for k, v in self.params.items() if v is not None},
+            "q": [round(float(v), 5) for v in q],
+        }
+
+    def plan_target(self) -> str | None:
+        symbol = self.params.get("object")
+        if symbol and symbol in self.ctx.bindings:
+            return self.ctx.bindings[symbol]
+        held = self.ctx.world.held
+        return held.object_id if held else self.ctx.bindings.get("target")
+
+    def step(self) -> Status:
+        world = self.ctx.world
+        if self.waypoints:
+            world.set_joints(self.waypoints.pop(0))
+        if self.gripper_path:
+            world.gripper_opening = self.gripper_path.pop(0)
+        if self.waypoints or self.gripper_path:
+            return self.running(self.progress())
+        return self.finish()
+
+    def progress(self) -> str:
+        return f"{self.node_type} in progress"
+
+    def finish(self) -> Status:
+        return self.succeed(f"{self.node_type} done")
+
+    # path helpers ------------------------------------------------------------------------------
+    def joint_path(self, q_goal: np.ndarray) -> list[np.ndarray]:
+        world = self.ctx.world
+        robot = world.robot
+        speed = robot.velocity_limit * self.ctx.rules.safety.velocity_scale
+        tick = max(self.ctx.rules.motion.tick_s, 1e-6)
+        delta = q_goal - world.q
+        steps = max(1, math.ceil(float(np.max(np.abs(delta) / np.maximum(speed, 1e-6))) / tick))
+        return [world.q + delta * (k / steps) for k in range(1, steps + 1)]
+
+    def gripper_steps(self, goal: float) -> list[float]:
+        world = self.ctx.world
+        speed = self.ctx.rules.motion.gripper_speed_mps * self.ctx.rules.motion.tick_s
+        steps = max(1, math.ceil(abs(goal - world.gripper_opening) / max(speed, 1e-9)))
+        start = world.gripper_opening
+        return [start + (goal - start) * (k / steps) for k in range(1, steps + 1)]
+
+
+_POSE = Param("str", required=True, doc="a pose planned by a reachable node: pre_grasp, grasp, lift, pre_place, ...")
+
+
+@register("move_to", "action", {"pose": _POSE, "object": Param("str", doc="symbol, for the record")}, moves=True,
+          doc="Move the hand to a planned pose along an interpolated joint path.")
+class MoveTo(Action):
+    pose_name: str | None = None
+
+    def prepare(self) -> None:
+        name = self.pose_name or self.params["pose"]
+        if name not in self.ctx.poses:
+            raise LookupError(f"pose {name!r} was not planned (a reachable node must run first)")
+        self.waypoints = self.joint_path(self.ctx.poses[name].q)
+
+    def progress(self) -> str:
+        return f"moving to {self.pose_name or self.params['pose']}"
+
+    def finish(self) -> Status:
+        name = self.pose_name or self.params["pose"]
+        error = float(np.linalg.norm(self.ctx.world.hand_position() - self.ctx.poses[name].pose.translation))
+        return self.succeed(f"at {name} (hand within {error * 1000:.2f} mm)")
+
+
+@register("lift", "action", {"object": Param("str", default="target")}, moves=True,
+          doc="Raise the grasped object to the planned lift pose.")
+class Lift(MoveTo):
+    pose_name = "lift"
+
+
+@register("place", "action", {"object": Param("str", default="target")}, moves=True,
+          doc="Lower the held object to the planned place pose.")
+class Place(MoveTo):
+    pose_name = "place"
+
+
+@register("open_gripper", "action", {}, moves=True, doc="Open the gripper fully.")
+class OpenGripper(Action):
+    def prepare(self) -> None:
+        self.gripper_path = self.gripper_steps(self.ctx.world.robot.config.gripper.max_opening_m)
+
+    def finish(self) -> Status:
+        return self.succeed(f"gripper open ({self.ctx.world.gripper_opening:.3f} m)")
+
+
+@register("close_gripper", "action", {"object": Param("str", default="target")}, moves=True,
+          doc="Close the gripper on the object and attach it to the hand.")
+class CloseGripper(Action):
+    def prepare(self) -> None:
+        ctx = self.ctx
+        object_id = ctx.bound(self.params.get("object") or "target")
+        plan = ctx.grasps.get(object_id)
+        if plan is None or "grasp" not in ctx.poses:
+            raise LookupError(f"no grasp was planned for {object_id}")
+        gap = float(np.linalg.norm(ctx.world.hand_position() - plan[1].grasp.translation))
+        if gap > 0.01:
+            raise RuntimeError(f"{object_id} is not between the fingers (hand {gap * 100:.1f} cm from the grasp pose)")
+        self.object_id = object_id
+        self.gripper_path = self.gripper_steps(plan[1].width)
+
+    def finish(self) -> Status:
+        self.ctx.world.attach(self.object_id)
+        return self.succeed(f"holding {self.object_id}")
+
+
+@register("release", "action", {}, moves=True, doc="Open the gripper and let go of the held object.")
+class Release(Action):
+    def prepare(self) -> None:
+        self.gripper_path = self.gripper_steps(self.ctx.world.robot.config.gripper.max_opening_m)
+
+    def finish(self) -> Status:
+        released = self.ctx.world.detach()
+        return self.succeed(f"released {released}" if released else "released (nothing was held)")
+
+
+@register(
+    "retreat",
+    "safe_action",
+    {
+        "pose": Param("str", doc="a planned pose to back off to; default: straight up by the approach distance"),
+        "distance": Param("float", doc="metres to back off straight up when no pose is given"),
+    },
+    moves=True,
+    doc="Back the hand away (to a planned pose, or straight up). Also a fail-safe action.",
+)
+class Retreat(Action):
+    def prepare(self) -> None:
+        ctx = self.ctx
+        name = self.params.get("pose")
+        if name:
+            if name not in ctx.poses:
+                raise LookupError(f"pose {name!r} was not planned")
+            self.waypoints = self.joint_path(ctx.poses[name].q)
+            return
+        distance = self.params.get("distance") or ctx.rules.motion.approach_m
+        hand = ctx.world.robot.ee_pose(ctx.world.q)
+        goal = pin.SE3(hand.rotation, hand.translation + np.array([0.0, 0.0, float(distance)]))
+        result = ctx.solver.solve(goal, ctx.world.q)
+        ctx.ik_ms += result.time_ms
+        if not result.success:
+            raise RuntimeError(f"cannot back off {distance} m: no IK solution")
+        self.waypoints = self.joint_path(result.q)
+
+    def finish(self) -> Status:
+        return self.succeed("backed away")
+
+
+@register("hold_position", "safe_action", {}, doc="Stop and hold still. Ends its branch in FAILURE, so a "
+          "fail-safe never hides that the task did not complete.")
+class HoldPosition(Leaf):
+    def step(self) -> Status:
+        self.ctx.failsafe = self.ctx.failsafe or "hold_position"
+        self.ctx.plan.append(
+            {"action": "hold_position", "target": None, "params": {},
+             "q": [round(float(v), 5) for v in self.ctx.world.q]}
+        )
+        return self.fail("holding position: the task did not complete")
+
+
+@register("ask", "action", {"question": Param("str", required=True, doc="the question for the person")},
+          doc="Ask the person a question instead of acting.")
+class Ask(Leaf):
+    def step(self) -> Status:
+        self.ctx.question = str(self.params["question"])
+        return self.succeed(f"asked: {self.ctx.question}")

@@ -1,0 +1,192 @@
+"""Condition leaves: single-tick checks that bind symbols and prove feasibility before any motion.
+
+Checks that protect people or the robot (graspable, payload, gripper, reach, clearance) are recorded as
+safety checks; one that fails makes the decision a ``safety_error``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from py_trees.common import Status
+
+from bt_vla.grasp import resting_centre
+from bt_vla.nodes.base import Leaf
+from bt_vla.nodes.registry import Param, register
+from bt_vla.planning import boxes_gap, plan_grasp, plan_handover, plan_place
+
+_OBJECT = Param("str", default="target", doc="the symbol naming the object (bound by a ground node)")
+
+
+@register(
+    "ground",
+    "condition",
+    {
+        "ref": Param("str", required=True, doc="object id (usually $target) or 'user'"),
+        "as": Param("str", default="target", doc="the symbol to bind"),
+    },
+    doc="Bind a symbol to a scene object (or the user point); fails if it is not in the world.",
+)
+class Ground(Leaf):
+    def step(self) -> Status:
+        ref, symbol = str(self.params["ref"]), self.params.get("as", "target")
+        world = self.ctx.world
+        if ref == "user":
+            if world.scene.user is None:
+                return self.fail("the scene has no 'user' point to bring things to")
+            self.ctx.bindings[symbol] = "user"
+            return self.succeed(f"{symbol} = user at {list(world.scene.user)}")
+        if ref not in world.objects:
+            return self.fail(f"{ref} is not in the scene any more")
+        self.ctx.bindings[symbol] = ref
+        return self.succeed(f"{symbol} = {ref} ({world.object(ref).label()})")
+
+
+@register(
+    "confidence",
+    "condition",
+    {},
+    doc="Fail below the low confidence threshold; between low and medium, require confirmation.",
+)
+class ConfidenceCheck(Leaf):
+    def step(self) -> Status:
+        conf, t = self.ctx.confidence, self.ctx.rules.thresholds
+        if conf is None:
+            return self.fail("no confidence was computed for this run")
+        if conf.overall < t.low:
+            return self.fail(f"confidence {conf.overall:.2f} is below the low threshold {t.low}")
+        if conf.overall < t.medium:
+            self.ctx.requires_confirmation = True
+            return self.succeed(f"confidence {conf.overall:.2f} < {t.medium}: act only after confirmation")
+        return self.succeed(f"confidence {conf.overall:.2f} ({conf.level})")
+
+
+@register("holding", "condition", {"object": _OBJECT}, doc="Succeed if the gripper holds the object.")
+class Holding(Leaf):
+    def step(self) -> Status:
+        held = self.ctx.world.held
+        wanted = self.ctx.bound(self.params.get("object", "target"))
+        if held is not None and held.object_id == wanted:
+            return self.succeed(f"holding {wanted}")
+        return self.fail(f"not holding {wanted}")
+
+
+@register("graspable", "condition", {"object": _OBJECT}, doc="Refuse fixed objects (furniture, surfaces).")
+class Graspable(Leaf):
+    def step(self) -> Status:
+        obj = self.object_for(self.params.get("object", "target"))
+        if obj.fixed:
+            detail = f"{obj.id} ({obj.cls}) is fixed furniture or a surface and cannot be picked up"
+            self.ctx.check("graspable", False, detail)
+            return self.fail(detail)
+        self.ctx.check("graspable", True, f"{obj.id} is movable")
+        return self.succeed(f"{obj.id} is movable")
+
+
+@register("payload_ok", "condition", {"object": _OBJECT}, doc="Refuse objects heavier than the payload limit.")
+class PayloadOk(Leaf):
+    def step(self) -> Status:
+        obj = self.object_for(self.params.get("object", "target"))
+        limits = self.ctx.rules.safety
+        limit = min(limits.payload_kg, self.ctx.world.robot.config.gripper.payload_kg)
+        weight = obj.weight if obj.weight is not None else limits.unknown_weight_kg
+        assumed = "" if obj.weight is not None else " (weight unknown, assumed)"
+        passed = weight <= limit
+        detail = f"{obj.id} weighs {weight:g} kg{assumed}; limit {limit:g} kg"
+        self.ctx.check("payload", passed, detail)
+        return self.succeed(detail) if passed else self.fail(detail)
+
+
+@register("gripper_fits", "condition", {"object": _OBJECT}, doc="Refuse objects wider than the gripper opens.")
+class GripperFits(Leaf):
+    def step(self) -> Status:
+        obj = self.object_for(self.params.get("object", "target"))
+        opening = self.ctx.world.robot.config.gripper.max_opening_m
+        margin = self.ctx.rules.safety.gripper_margin_m
+        narrowest = min(obj.size[0], obj.size[1])
+        passed = narrowest + margin <= opening
+        detail = f"{obj.id} is {narrowest:.3f} m at its narrowest; the gripper opens {opening:.3f} m (margin {margin} m)"
+        self.ctx.check("gripper_fits", passed, detail)
+        return self.succeed(detail) if passed else self.fail(detail)
+
+
+@register(
+    "placement_clear",
+    "condition",
+    {
+        "object": _OBJECT,
+        "destination": Param("str", default="destination", doc="symbol of the surface or container"),
+        "placement": Param("str", default="on", choices=("on", "in"), doc="set it on or in the destination"),
+    },
+    doc="Compute where the object will rest and refuse if it would overlap or crowd another object.",
+)
+class PlacementClear(Leaf):
+    def step(self) -> Status:
+        ctx = self.ctx
+        obj = self.object_for(self.params.get("object", "target"))
+        dest = self.object_for(self.params.get("destination", "destination"))
+        placement = self.params.get("placement") or "on"
+        if dest.id == obj.id:
+            detail = f"cannot put {obj.id} {placement} itself"
+            ctx.check("clearance", False, detail)
+            return self.fail(detail)
+        if placement == "in" and (obj.size[0] > dest.size[0] or obj.size[1] > dest.size[1]):
+            detail = f"{obj.id} ({obj.size[0]:.2f} x {obj.size[1]:.2f} m) does not fit in {dest.id}"
+            ctx.check("clearance", False, detail)
+            return self.fail(detail)
+        goal = resting_centre(obj, dest, placement, ctx.rules.motion.place_clearance_m)
+        size = np.array(obj.size)
+        clearance = ctx.rules.safety.collision_clearance_m
+        for other in ctx.world.objects.values():
+            if other.id in (obj.id, dest.id):
+                continue
+            gap = boxes_gap(goal, size, np.array(other.position), np.array(other.size))
+            if gap < clearance:
+                detail = (
+                    f"{obj.id} set {placement} {dest.id} would be {gap * 100:.1f} cm from {other.id}; "
+                    f"clearance {clearance * 100:.1f} cm"
+                )
+                ctx.check("clearance", False, detail)
+                return self.fail(detail)
+        ctx.place_goals[obj.id] = goal
+        detail = f"{obj.id} fits {placement} {dest.id} at [{', '.join(f'{v:.3f}' for v in goal)}]"
+        ctx.check("clearance", True, detail)
+        return self.succeed(detail)
+
+
+@register(
+    "reachable",
+    "condition",
+    {
+        "object": _OBJECT,
+        "for": Param("str", default="grasp", choices=("grasp", "place", "handover"), doc="which motion to prove"),
+    },
+    doc="Solve IK for every pose of the motion on the real robot model; refuse if any is unreachable.",
+)
+class Reachable(Leaf):
+    def step(self) -> Status:
+        ctx = self.ctx
+        obj = self.object_for(self.params.get("object", "target"))
+        purpose = self.params.get("for") or "grasp"
+        if purpose == "grasp":
+            candidate, chain, failures = plan_grasp(ctx, obj)
+            if candidate is None or chain is None:
+                detail = f"{obj.id} cannot be grasped: " + "; ".join(failures)
+                ctx.check("reachable", False, detail)
+                return self.fail(detail)
+            detail = f"{obj.id} grasp {candidate.name}: {chain.detail}"
+            if failures:
+                detail += f" (rejected: {'; '.join(failures)})"
+        elif purpose == "place":
+            goal = ctx.place_goals.get(obj.id)
+            if goal is None:
+                return self.fail(f"no placement computed for {obj.id} (add placement_clear before reachable)")
+            chain = plan_place(ctx, obj, goal)
+            detail = f"placing {obj.id}: {chain.detail}"
+        else:
+            user = ctx.world.scene.user
+            if user is None:
+                return self.fail("the scene has no 'user' point")
+            chain = plan_handover(ctx, obj, np.array(user))
+            detail = f"handing {obj.id} over: {chain.detail}"
+        ctx.check("reachable", chain.ok, detail)
+        return self.succeed(detail) if chain.ok else self.fail(detail)

@@ -1,0 +1,106 @@
+"""Decorators: ``safety`` (guards checked before and during every tick of its child) and ``timeout``
+(on the run's injectable clock, not ``time.monotonic``)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from bt_vla.context import RunContext
+from bt_vla.nodes.registry import Param, lookup, register
+from bt_vla.planning import in_workspace
+
+
+@register(
+    "safety",
+    "decorator",
+    {"guards": Param("list", doc="guards to check; default: the rule base's `guards` (estop, workspace, payload)")},
+    doc="Check guards before the child starts and on every tick while it runs; on a violation halt the "
+    "child in the same tick and fail with the rule that fired.",
+)
+class Safety(py_trees.decorators.Decorator):
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, ctx: RunContext | None, **params):
+        super().__init__(name=name, child=child)
+        self.ctx = ctx
+        self.guards = params.get("guards")
+        self.path = name
+        self.always_allowed = all(
+            not (spec := lookup(getattr(node, "node_type", ""))) or (spec.kind == "safe_action" and not spec.moves)
+            for node in child.iterate()
+            if not node.children
+        )
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        violation = None if self.always_allowed else self.violation()
+        if violation is None:
+            yield from super().tick()
+            return
+        if self.status != Status.RUNNING:
+            self.initialise()
+        self.feedback_message = violation
+        self.stop(Status.FAILURE)  # halts a running child in this same tick
+        yield self
+
+    def update(self) -> Status:
+        self.feedback_message = self.decorated.feedback_message
+        return self.decorated.status
+
+    def violation(self) -> str | None:
+        ctx = self.ctx
+        if ctx.violation is not None:
+            return f"not started: an earlier safety violation ({ctx.violation})"
+        guards = self.guards if self.guards is not None else ctx.rules.safety.guards
+        world = ctx.world
+        failed: tuple[str, str] | None = None
+        if "estop" in guards and world.estop:
+            failed = ("estop", "the emergency stop is engaged")
+        elif "workspace" in guards and not in_workspace(ctx, world.hand_position()):
+            failed = ("workspace", f"the hand at {np.round(world.hand_position(), 3).tolist()} left the workspace")
+        elif "payload" in guards and world.held is not None:
+            held = world.held_object()
+            limit = min(ctx.rules.safety.payload_kg, world.robot.config.gripper.payload_kg)
+            weight = held.weight if held.weight is not None else ctx.rules.safety.unknown_weight_kg
+            if weight > limit:
+                failed = ("payload", f"holding {held.id} of {weight:g} kg, over the {limit:g} kg limit")
+        if failed is None:
+            return None
+        ctx.check(*failed)
+        return f"safety guard '{failed[0]}' fired: {failed[1]}"
+
+
+@register(
+    "timeout",
+    "decorator",
+    {"seconds": Param("float", doc="limit in simulated seconds; default: the rule base's timeout for the child")},
+    doc="Fail (and halt the child) when the child runs longer than the limit on the run's clock.",
+)
+class Timeout(py_trees.decorators.Decorator):
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, ctx: RunContext | None, **params):
+        super().__init__(name=name, child=child)
+        self.ctx = ctx
+        self.seconds = params.get("seconds")
+        self.path = name
+        self.started = 0.0
+
+    def limit(self) -> float:
+        if self.seconds is not None:
+            return float(self.seconds)
+        return self.ctx.rules.safety.timeout_for(getattr(self.decorated, "node_type", "default"))
+
+    def initialise(self) -> None:
+        self.started = self.ctx.world.clock.now()
+
+    def update(self) -> Status:
+        status = self.decorated.status
+        if status in (Status.SUCCESS, Status.FAILURE):
+            self.feedback_message = self.decorated.feedback_message
+            return status
+        elapsed = self.ctx.world.clock.now() - self.started
+        if elapsed >= self.limit():
+            self.feedback_message = f"timed out after {elapsed:.1f} s (limit {self.limit():g} s)"
+            self.ctx.reasons.append(f"{self.path}: {self.feedback_message}")
+            return Status.FAILURE
+        return status

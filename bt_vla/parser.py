@@ -1,0 +1,250 @@
+"""Instruction text -> ``ParsedInstruction``: tasks, noun-phrase references, and what was not understood.
+
+A small phrase-table parser driven entirely by the lexicon: the rule base, not this code, says which
+words mean what. The scene adds its own nouns (classes, aliases, categories) and adjectives (attribute
+values), so "pick up the anvil" parses even though no list names anvils.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+from bt_vla.errors import InstructionError
+from bt_vla.intent import Intent, ParsedInstruction, Reference, Relation
+from bt_vla.rulebase import Lexicon, RuleBase
+
+_TOKEN = re.compile(r"[a-z0-9][a-z0-9'_-]*|,")
+_SENTENCE_BREAK = re.compile(r"[.;:!?]+")
+_MAX_INSTRUCTION_CHARS = 2000
+
+
+@dataclass(frozen=True)
+class Vocabulary:
+    """Words a scene adds to the lexicon."""
+
+    nouns: frozenset[str] = field(default_factory=frozenset)
+    adjectives: frozenset[str] = field(default_factory=frozenset)
+
+
+def scene_vocabulary(objects: Iterable) -> Vocabulary:
+    """Nouns and attribute adjectives of a scene's objects."""
+    nouns: set[str] = set()
+    adjectives: set[str] = set()
+    for obj in objects:
+        nouns.update(n.lower() for n in (*obj.nouns, *obj.categories))
+        for key, value in obj.attributes.items():
+            if value is True:
+                adjectives.add(str(key).lower())
+            elif isinstance(value, str):
+                adjectives.update(value.lower().split())
+    return Vocabulary(frozenset(nouns), frozenset(adjectives))
+
+
+def tokenize(text: str) -> list[str]:
+    text = _SENTENCE_BREAK.sub(" , ", text.lower().replace("\u2019", "'"))
+    return _TOKEN.findall(text)
+
+
+def _match(tokens: Sequence[str], i: int, table: dict[tuple[str, ...], str]) -> tuple[str, int] | None:
+    """Longest phrase of ``table`` starting at ``tokens[i]``: (value, length)."""
+    for length in range(min(5, len(tokens) - i), 0, -1):
+        value = table.get(tuple(tokens[i : i + length]))
+        if value is not None:
+            return value, length
+    return None
+
+
+class _Parser:
+    def __init__(self, rules: RuleBase, vocabulary: Vocabulary | None):
+        self.lex: Lexicon = rules.lexicon
+        self.rules = rules
+        self.nouns: dict[tuple[str, ...], str] = dict(self.lex.nouns)
+        vocab = vocabulary or Vocabulary()
+        for noun in vocab.nouns:
+            key = tuple(noun.split())
+            self.nouns.setdefault(key, noun)
+        self.adjectives = vocab.adjectives
+        self.conjunctions = {c: "and" for c in self.lex.conjunctions}
+        self.pronoun_table = self.lex.pronouns
+        self.user_table = {(w,): "user" for w in self.lex.user_words}
+
+    # -- steps ---------------------------------------------------------------------------------
+    def split_steps(self, tokens: list[str]) -> list[list[str]]:
+        """Split at commas and conjunctions that are followed by a verb."""
+        steps: list[list[str]] = []
+        current: list[str] = []
+        i = 0
+        while i < len(tokens):
+            joint = 1 if tokens[i] == "," else (m[1] if (m := _match(tokens, i, self.conjunctions)) else 0)
+            if joint:
+                j = i + joint
+                while j < len(tokens) and (
+                    tokens[j] == "," or tokens[j] in self.lex.fillers or _match(tokens, j, self.conjunctions)
+                ):
+                    j += 1 if tokens[j] == "," or tokens[j] in self.lex.fillers else _match(
+                        tokens, j, self.conjunctions
+                    )[1]
+                if j < len(tokens) and _match(tokens, j, self.lex.verbs) and current:
+                    steps.append(current)
+                    current = []
+                    i = j
+                    continue
+                if tokens[i] == ",":
+                    i += 1
+                    continue
+            current.append(tokens[i])
+            i += 1
+        if current:
+            steps.append(current)
+        return steps
+
+    # -- one step ------------------------------------------------------------------------------
+    def step(self, tokens: list[str]) -> Intent:
+        unknown: list[str] = []
+        text = " ".join(tokens)
+        i = 0
+        verb_match = None
+        while i < len(tokens):
+            verb_match = _match(tokens, i, self.lex.verbs)
+            if verb_match:
+                break
+            if not self._is_filler(tokens[i]) and tokens[i] != "to":
+                unknown.append(tokens[i])
+            i += 1
+        if verb_match is None:
+            target, np_unknown = self.noun_phrase(tokens, allow_relation=True)
+            return Intent(text, None, None, target, None, tuple(np_unknown))
+        task, length = verb_match
+        verb = " ".join(tokens[i : i + length])
+        destination: Reference | None = None
+        if any(t in self.lex.user_words for t in tokens[i : i + length]):
+            destination = Reference(text="me", user=True, definite=True)
+        rest = tokens[i + length :]
+        if rest and rest[0] in self.lex.user_words:
+            destination = Reference(text=rest[0], user=True, definite=True)
+            rest = rest[1:]
+        rest = [t for t in rest if t not in self.lex.particles]
+        while rest and self._is_filler(rest[-1]) and rest[-1] not in self.lex.user_words:
+            rest.pop()
+        rule = self.rules.tasks.get(task)
+        takes_destination = rule is not None and (
+            "destination" in rule.needs or rule.destination_default is not None
+        )
+        target_tokens, dest_tokens, placement = rest, None, None
+        if takes_destination:
+            for k in range(len(rest)):
+                prep = _match(rest, k, self.lex.prepositions)
+                if prep:
+                    target_tokens, dest_tokens, placement = rest[:k], rest[k + prep[1] :], prep[0]
+                    break
+        target, t_unknown = self.noun_phrase(target_tokens, allow_relation=not takes_destination)
+        unknown += t_unknown
+        if dest_tokens is not None:
+            dest, d_unknown = self.noun_phrase(dest_tokens, allow_relation=True)
+            unknown += d_unknown
+            if dest is not None:
+                destination = dest
+        return Intent(
+            text=text,
+            task=task,
+            verb=verb,
+            target=target,
+            destination=destination,
+            unknown_words=tuple(unknown),
+            placement=placement if destination is not None and not destination.user else None,
+        )
+
+    def _is_filler(self, token: str) -> bool:
+        return token in self.lex.fillers or token == ","
+
+    # -- noun phrases --------------------------------------------------------------------------
+    def noun_phrase(self, tokens: list[str], allow_relation: bool) -> tuple[Reference | None, list[str]]:
+        tokens = [t for t in tokens if t != ","]
+        if not tokens:
+            return None, []
+        if allow_relation:
+            for k in range(1, len(tokens)):
+                prep = _match(tokens, k, self.lex.prepositions)
+                if prep:
+                    head, head_unknown = self.noun_phrase(tokens[:k], allow_relation=False)
+                    other, other_unknown = self.noun_phrase(tokens[k + prep[1] :], allow_relation=True)
+                    if head is not None and other is not None:
+                        head = Reference(**{**head.__dict__, "relation": Relation(prep[0], other),
+                                            "text": " ".join(tokens)})
+                    return head, head_unknown + other_unknown
+        content = [t for t in tokens if not (t in self.lex.fillers and t not in self.lex.user_words)]
+        text = " ".join(tokens)
+        if content and tuple(content) in self.pronoun_table:
+            return Reference(text=text, pronoun=True, definite=True), []
+        if len(content) == 1 and content[0] in self.lex.user_words:
+            return Reference(text=text, user=True, definite=True), []
+        definite: bool | None = None
+        colors: list[str] = []
+        sizes: list[str] = []
+        adjectives: list[str] = []
+        nouns: list[tuple[str, str]] = []
+        unknown: list[str] = []
+        j = 0
+        while j < len(tokens):
+            tok = tokens[j]
+            noun = _match(tokens, j, self.nouns)
+            if tok in self.lex.definite and not nouns and definite is None:
+                definite = True
+            elif tok in self.lex.indefinite and not nouns and definite is None:
+                definite = False
+            elif noun:
+                nouns.append((noun[0], " ".join(tokens[j : j + noun[1]])))
+                j += noun[1]
+                continue
+            elif tok in self.lex.colors:
+                colors.append(self.lex.colors[tok])
+            elif tok in self.lex.sizes:
+                sizes.append(self.lex.sizes[tok][0])
+            elif tok in self.adjectives:
+                adjectives.append(tok)
+            elif tok in self.lex.fillers:
+                pass
+            else:
+                unknown.append(tok)
+            j += 1
+        if not nouns and not colors and not sizes and not adjectives and not unknown:
+            return None, []
+        if nouns:
+            noun, noun_word = nouns[-1]
+            adjectives.extend(word for _, word in nouns[:-1])
+        elif unknown:
+            noun = noun_word = unknown[-1]
+        else:
+            noun, noun_word = None, None
+        return (
+            Reference(
+                text=text,
+                noun=noun,
+                noun_word=noun_word,
+                colors=tuple(colors),
+                sizes=tuple(sizes),
+                adjectives=tuple(adjectives),
+                definite=definite,
+            ),
+            unknown,
+        )
+
+
+def parse(text: str, rules: RuleBase, vocabulary: Vocabulary | None = None) -> ParsedInstruction:
+    """Parse an instruction into steps; never guesses a verb it does not know."""
+    if not isinstance(text, str) or not text.strip():
+        raise InstructionError("the instruction is empty; say what the robot should do, e.g. 'pick up the red cup'")
+    if len(text) > _MAX_INSTRUCTION_CHARS:
+        raise InstructionError(f"the instruction is {len(text)} characters long; the limit is {_MAX_INSTRUCTION_CHARS}")
+    parser = _Parser(rules, vocabulary)
+    tokens = tokenize(text)
+    steps = [parser.step(seg) for seg in parser.split_steps(tokens)] or [Intent(text, None, None, None, None)]
+    unknown = tuple(w for s in steps for w in s.unknown_words)
+    confidence = (1.0 - rules.thresholds.unknown_word_penalty) ** len(unknown)
+    if any(s.task is None for s in steps):
+        confidence *= 0.5
+    return ParsedInstruction(
+        text=text, steps=tuple(steps), language_confidence=confidence, unknown_words=unknown
+    )

@@ -1,0 +1,140 @@
+"""Feasibility on the real model: chains of hand poses solved by IK before any motion starts.
+
+Each chain is solved in order, each pose seeded from the previous solution, so consecutive joint
+targets stay close and the interpolated path between them is short.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from bt_vla.context import PoseSolution, RunContext
+from bt_vla.grasp import GraspCandidate, grasp_candidates, handover_point, place_poses
+from bt_vla.scene import SceneObject
+
+
+@dataclass(frozen=True)
+class ChainResult:
+    ok: bool
+    solutions: dict[str, PoseSolution]
+    detail: str
+    time_ms: float
+
+
+def in_workspace(ctx: RunContext, point: np.ndarray) -> bool:
+    lo, hi = np.array(ctx.rules.safety.workspace_min), np.array(ctx.rules.safety.workspace_max)
+    return bool(np.all(point >= lo) and np.all(point <= hi))
+
+
+def solve_chain(
+    ctx: RunContext, poses: list[tuple[str, pin.SE3]], q_seed: np.ndarray, object_id: str | None
+) -> ChainResult:
+    robot = ctx.world.robot
+    shoulder = robot.shoulder_in_scene()
+    solutions: dict[str, PoseSolution] = {}
+    q = q_seed
+    total_ms = 0.0
+    worst = 0.0
+    for name, pose in poses:
+        point = pose.translation
+        if not in_workspace(ctx, point):
+            return ChainResult(False, solutions, f"{name} pose {_fmt(point)} is outside the workspace box", total_ms)
+        distance = float(np.linalg.norm(point - shoulder))
+        if distance > robot.config.reach_m:
+            return ChainResult(
+                False,
+                solutions,
+                f"{name} pose {_fmt(point)} is {distance:.2f} m from the shoulder, beyond the "
+                f"{robot.config.reach_m:.3f} m reach of {robot.name}",
+                total_ms,
+            )
+        result = ctx.solver.solve(pose, q)
+        total_ms += result.time_ms
+        ctx.ik_ms += result.time_ms
+        if not result.success:
+            return ChainResult(
+                False,
+                solutions,
+                f"no IK solution for {name} pose {_fmt(point)}: residual {result.error:.2g} after "
+                f"{result.restarts} restarts ({result.time_ms:.1f} ms)",
+                total_ms,
+            )
+        worst = max(worst, result.error)
+        solutions[name] = PoseSolution(pose, result.q, result.error, object_id)
+        q = result.q
+    return ChainResult(True, solutions, f"IK {len(poses)} poses in {total_ms:.1f} ms, error {worst:.1g}", total_ms)
+
+
+def plan_grasp(ctx: RunContext, obj: SceneObject) -> tuple[GraspCandidate | None, ChainResult | None, list[str]]:
+    """First fitting grasp candidate whose pre-grasp, grasp and lift poses all solve (cached per object pose)."""
+    cached = ctx.grasps.get(obj.id)
+    if cached is not None and cached[0] == obj.position:
+        candidate = cached[1]
+        names = ("pre_grasp", "grasp", "lift")
+        solutions = {n: ctx.poses[n] for n in names if n in ctx.poses}
+        if len(solutions) == 3:
+            return candidate, ChainResult(True, solutions, cached[2], 0.0), list(cached[3])
+    robot = ctx.world.robot
+    limits = ctx.rules.safety
+    opening = robot.config.gripper.max_opening_m
+    failures: list[str] = []
+    for candidate in grasp_candidates(obj, ctx.rules.motion, opening, limits.gripper_margin_m):
+        if not candidate.fits:
+            failures.append(f"{candidate.name}: {candidate.width:.3f} m does not fit the {opening:.3f} m gripper")
+            continue
+        chain = solve_chain(ctx, list(candidate.poses().items()), ctx.world.q, obj.id)
+        if chain.ok:
+            ctx.poses.update(chain.solutions)
+            ctx.grasps[obj.id] = (obj.position, candidate, chain.detail, tuple(failures))
+            return candidate, chain, failures
+        failures.append(f"{candidate.name}: {chain.detail}")
+    return None, None, failures
+
+
+def plan_place(ctx: RunContext, obj: SceneObject, goal: np.ndarray) -> ChainResult:
+    """Hand poses that set the (held or planned) object down with its centre at ``goal``."""
+    if ctx.world.held is not None and ctx.world.held.object_id == obj.id:
+        hand, centre, seed = ctx.world.robot.ee_pose(ctx.world.q), np.array(obj.position), ctx.world.q
+    else:
+        planned = ctx.grasps.get(obj.id)
+        if planned is None or "lift" not in ctx.poses:
+            return ChainResult(False, {}, f"{obj.id} is neither held nor has a feasible grasp plan", 0.0)
+        hand, centre, seed = planned[1].grasp, np.array(obj.position), ctx.poses["lift"].q
+    poses = place_poses(hand, centre, goal, ctx.rules.motion)
+    chain = solve_chain(ctx, list(poses.items()), seed, obj.id)
+    if chain.ok:
+        ctx.poses.update(chain.solutions)
+    return chain
+
+
+def plan_handover(ctx: RunContext, obj: SceneObject, user: np.ndarray) -> ChainResult:
+    """Hand poses that offer the object to the person at ``user`` and then back away."""
+    robot = ctx.world.robot
+    point = handover_point(robot.shoulder_in_scene(), user, ctx.rules.motion)
+    if ctx.world.held is not None and ctx.world.held.object_id == obj.id:
+        rotation, seed = robot.ee_pose(ctx.world.q).rotation, ctx.world.q
+    else:
+        planned = ctx.grasps.get(obj.id)
+        if planned is None or "lift" not in ctx.poses:
+            return ChainResult(False, {}, f"{obj.id} is neither held nor has a feasible grasp plan", 0.0)
+        rotation, seed = planned[1].grasp.rotation, ctx.poses["lift"].q
+    back = robot.shoulder_in_scene() - point
+    back = back / (np.linalg.norm(back) or 1.0) * ctx.rules.motion.approach_m
+    poses = [("handover", pin.SE3(rotation, point)), ("retreat", pin.SE3(rotation, point + back))]
+    chain = solve_chain(ctx, poses, seed, obj.id)
+    if chain.ok:
+        ctx.poses.update(chain.solutions)
+    return chain
+
+
+def boxes_gap(centre_a: np.ndarray, size_a: np.ndarray, centre_b: np.ndarray, size_b: np.ndarray) -> float:
+    """Euclidean gap between two axis-aligned boxes (0 when they touch or overlap)."""
+    delta = np.abs(centre_a - centre_b) - (size_a + size_b) / 2.0
+    return float(np.linalg.norm(np.maximum(delta, 0.0)))
+
+
+def _fmt(point: np.ndarray) -> str:
+    return "[" + ", ".join(f"{v:.3f}" for v in point) + "]"

@@ -1,0 +1,173 @@
+"""Parsed steps + scene -> grounded task steps, or the one question the robot must ask first.
+
+This is where DESIGN.md's decision semantics live: a definite reference that several objects fit is
+ambiguous (ask, naming them); an indefinite one takes the best fit; nothing fitting is a question too;
+a task without a needed slot asks for it; an unknown verb is a question, never a guess.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from bt_vla.grounding import Grounder, Grounding, describe_candidates, join_or
+from bt_vla.intent import Intent, ParsedInstruction, Reference
+from bt_vla.rulebase import RuleBase
+from bt_vla.scene import Scene, SceneObject
+
+
+@dataclass
+class GroundedStep:
+    task: str
+    tree: str
+    params: dict[str, str]
+    target: str
+    destination: str | None
+
+
+@dataclass
+class Resolution:
+    steps: list[GroundedStep] = field(default_factory=list)
+    question: str | None = None
+    candidates: list[str] = field(default_factory=list)
+    groundings: list[Grounding] = field(default_factory=list)
+    reasons: list[str] = field(default_factory=list)
+
+
+def _article(phrase: str) -> str:
+    return f"{'an' if phrase[:1] in 'aeiou' else 'a'} {phrase}"
+
+
+def _what_i_see(objects: dict[str, SceneObject]) -> str:
+    labels = [_article(o.label()) for o in objects.values() if not o.fixed] or [
+        _article(o.label()) for o in objects.values()
+    ]
+    if len(labels) > 1:
+        return f"I can see {', '.join(labels[:-1])} and {labels[-1]}."
+    return f"I can see {labels[0]}." if labels else "I can't see anything."
+
+
+def _verbs(rules: RuleBase) -> str:
+    names = [t.replace("_", " ") for t in rules.tasks]
+    return ", ".join(names[:-1]) + " or " + names[-1] if len(names) > 1 else "".join(names)
+
+
+class Resolver:
+    def __init__(self, rules: RuleBase):
+        self.rules = rules
+        self.grounder = Grounder(rules.lexicon, rules.thresholds)
+
+    def resolve(self, parsed: ParsedInstruction, scene: Scene, objects: dict[str, SceneObject]) -> Resolution:
+        res = Resolution()
+        previous: str | None = None
+        for intent in parsed.steps:
+            step = self._step(intent, scene, objects, previous, res)
+            if step is None:
+                return res
+            res.steps.append(step)
+            previous = step.target
+        return res
+
+    def _ask(self, res: Resolution, question: str, reason: str, candidates: tuple[str, ...] = ()) -> None:
+        res.question = question
+        res.candidates = list(candidates)
+        res.reasons.append(reason)
+
+    def _step(
+        self, intent: Intent, scene: Scene, objects: dict[str, SceneObject], previous: str | None, res: Resolution
+    ) -> GroundedStep | None:
+        rules = self.rules
+        if intent.task is None:
+            if intent.unknown_words:
+                word = intent.unknown_words[0]
+                self._ask(res, f"I don't know how to '{word}'. I can {_verbs(rules)} things: what should I do?",
+                          f"no known verb in '{intent.text}' (unknown: {', '.join(intent.unknown_words)})")
+            else:
+                self._ask(res, f"What should I do? I can {_verbs(rules)} things.", f"no verb in '{intent.text}'")
+            return None
+        task = intent.task
+        verb = intent.verb or task.replace("_", " ")
+        destination_ref = intent.destination
+        # "bring the cup to the tray" is a place; "put the cup to me" is a bring
+        if task == "bring" and destination_ref is not None and not destination_ref.user:
+            task = "place" if "place" in rules.tasks else task
+        elif destination_ref is not None and destination_ref.user and "bring" in rules.tasks:
+            task = "bring"
+        rule = rules.tasks.get(task)
+        if rule is None:
+            self._ask(res, f"I know the word '{verb}' but have no behaviour for it yet. I can {_verbs(rules)} things.",
+                      f"task '{task}' has no entry in tasks.yaml")
+            return None
+        if intent.target is None:
+            self._ask(res, f"What should I {verb}?", f"'{intent.text}' names no object")
+            return None
+        target = self._ground(intent.target, scene, objects, previous, res, role="target", exclude=None)
+        if target is None:
+            return None
+        params = {"target": target}
+        destination: str | None = None
+        if "destination" in rule.needs or rule.destination_default is not None:
+            if destination_ref is None and rule.destination_default == "user":
+                destination_ref = Reference(text="me", user=True, definite=True)
+            if destination_ref is None:
+                label = objects[target].label()
+                self._ask(res, f"Where should I put the {label}?", f"'{intent.text}' names no destination")
+                return None
+            if destination_ref.user:
+                if scene.user is None:
+                    self._ask(res, "Where are you? The scene has no user point to bring things to.",
+                              "the scene has no 'user' point")
+                    return None
+                destination = "user"
+            else:
+                placement = intent.placement or "on"
+                if placement not in ("on", "in", "to"):
+                    self._ask(res, f"I can put things on or in something, not {placement.replace('_', ' ')} it. "
+                              f"Where should I put the {objects[target].label()}?",
+                              f"placement '{placement}' is not supported")
+                    return None
+                destination = self._ground(destination_ref, scene, objects, previous, res, "destination", target)
+                if destination is None:
+                    return None
+                if "destination" in rule.needs:
+                    params["destination"] = destination
+                    params["placement"] = "in" if placement == "in" else "on"
+        return GroundedStep(task, rule.tree, params, target, destination)
+
+    def _ground(
+        self,
+        ref: Reference,
+        scene: Scene,
+        objects: dict[str, SceneObject],
+        previous: str | None,
+        res: Resolution,
+        role: str,
+        exclude: str | None,
+    ) -> str | None:
+        if ref.pronoun:
+            if previous is None:
+                self._ask(res, f"What do you mean by '{ref.text}'?", f"'{ref.text}' refers to nothing said before")
+                return None
+            return previous
+        if ref.user:
+            self._ask(res, "I can't do that to you. Which object do you mean?", "the target refers to the user")
+            return None
+        pool = {k: v for k, v in objects.items() if k != exclude}
+        grounding = self.grounder.ground(ref, scene, pool)
+        res.groundings.append(grounding)
+        if grounding.status == "none":
+            wanted = Reference(**{**ref.__dict__, "definite": False}).describe()
+            self._ask(res, f"I can't see {wanted}. {_what_i_see(objects)}",
+                      f"nothing in the scene fits '{ref.text}' ({role})")
+            return None
+        if grounding.status == "ambiguous":
+            noun = ref.noun_word if ref.noun_word and ref.noun not in self.rules.lexicon.generic_nouns else "one"
+            phrases = describe_candidates(grounding.tied, objects)
+            self._ask(res, f"Which {noun}: {join_or(phrases)}?",
+                      f"'{ref.text}' fits {len(grounding.tied)} objects equally well: {', '.join(grounding.tied)}",
+                      grounding.tied)
+            return None
+        chosen = grounding.chosen
+        assert chosen is not None
+        how = "best of several fitting" if ref.indefinite and len(grounding.candidates) > 1 else "the one fitting"
+        res.reasons.append(f"'{ref.text}' -> {chosen} ({how}, score {grounding.candidates[0].score:.2f})")
+        return chosen

@@ -1,0 +1,367 @@
+"""The YAML rule base (lexicon, tasks, thresholds, safety, motion) -> one typed ``RuleBase``.
+
+Defaults live in ``bt_vla/rules/``; ``--rules DIR`` merges files of the same names over them: mappings
+merge key by key (so new verbs, nouns or tasks extend the defaults), anything else replaces.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from bt_vla.errors import RulesError
+from bt_vla.resources import rules_dir
+from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, where
+
+RULE_FILES = ("lexicon", "tasks", "thresholds", "safety", "motion")
+
+
+def _words(phrase: str) -> tuple[str, ...]:
+    return tuple(phrase.lower().split())
+
+
+@dataclass(frozen=True)
+class Lexicon:
+    """Phrase tables, keyed by word tuples so multi-word phrases match token runs."""
+
+    verbs: dict[tuple[str, ...], str]
+    particles: frozenset[str]
+    nouns: dict[tuple[str, ...], str]
+    fixed_classes: frozenset[str]
+    colors: dict[str, str]
+    sizes: dict[str, tuple[str, str]]
+    prepositions: dict[tuple[str, ...], str]
+    definite: frozenset[str]
+    indefinite: frozenset[str]
+    fillers: frozenset[str]
+    user_words: frozenset[str]
+    pronouns: dict[tuple[str, ...], str]
+    conjunctions: tuple[tuple[str, ...], ...]
+
+    @property
+    def generic_nouns(self) -> frozenset[str]:
+        """Nouns that fit anything ("object", "thing", "something")."""
+        return frozenset(w[0] for w, n in self.nouns.items() if n == "object" and len(w) == 1)
+
+    def known_words(self) -> set[str]:
+        words: set[str] = set()
+        for table in (self.verbs, self.nouns, self.prepositions, self.pronouns):
+            for phrase in table:
+                words.update(phrase)
+        for phrase in self.conjunctions:
+            words.update(phrase)
+        words.update(self.colors, self.sizes, self.particles, self.definite, self.indefinite)
+        words.update(self.fillers, self.user_words)
+        return words
+
+
+@dataclass(frozen=True)
+class TaskRule:
+    name: str
+    tree: str
+    needs: tuple[str, ...]
+    kind: str = "simple_action"
+    destination_default: str | None = None
+
+
+@dataclass(frozen=True)
+class Thresholds:
+    high: float
+    medium: float
+    low: float
+    weights: dict[str, float]
+    unknown_word_penalty: float
+    ambiguity_ratio: float
+    min_score: float
+    noun_scores: dict[str, float]
+
+    def level(self, overall: float) -> str:
+        if overall >= self.high:
+            return "high"
+        if overall >= self.medium:
+            return "medium"
+        if overall >= self.low:
+            return "low"
+        return "very_low"
+
+
+@dataclass(frozen=True)
+class SafetyLimits:
+    payload_kg: float
+    workspace_min: tuple[float, float, float]
+    workspace_max: tuple[float, float, float]
+    collision_clearance_m: float
+    gripper_margin_m: float
+    velocity_scale: float
+    unknown_weight_kg: float
+    guards: tuple[str, ...]
+    action_timeouts_s: dict[str, float]
+
+    def timeout_for(self, action: str) -> float:
+        return self.action_timeouts_s.get(action, self.action_timeouts_s["default"])
+
+
+@dataclass(frozen=True)
+class Motion:
+    approach_m: float
+    lift_m: float
+    finger_depth_m: float
+    place_clearance_m: float
+    handover_standoff_m: float
+    handover_max_reach_m: float
+    ik_tolerance: float
+    ik_max_iterations: int
+    ik_restarts: int
+    ik_time_budget_ms: float
+    ik_seed: int
+    tick_s: float
+    max_ticks: int
+    gripper_speed_mps: float
+
+
+@dataclass(frozen=True)
+class RuleBase:
+    lexicon: Lexicon
+    tasks: dict[str, TaskRule]
+    clarify_tree: str
+    thresholds: Thresholds
+    safety: SafetyLimits
+    motion: Motion
+    sources: tuple[str, ...] = field(default=())
+
+
+GUARD_NAMES = ("estop", "workspace", "payload")
+
+
+def load_rules(override_dir: str | Path | None = None) -> RuleBase:
+    """The default rule base, with ``override_dir``'s files merged over it."""
+    raw: dict[str, Any] = {}
+    sources: list[str] = []
+    for name in RULE_FILES:
+        path = rules_dir() / f"{name}.yaml"
+        raw[name] = _read(path)
+        sources.append(str(path))
+    if override_dir is not None:
+        directory = Path(override_dir)
+        if not directory.is_dir():
+            raise RulesError(f"{directory}: --rules must be a folder holding some of {_file_list()}")
+        found = sorted(directory.glob("*.y*ml"))
+        for path in found:
+            if path.stem not in RULE_FILES:
+                raise RulesError(f"{path}: not a rule file; expected one of {_file_list()}")
+            raw[path.stem] = _merge(raw[path.stem], _read(path))
+            sources.append(str(path))
+        if not found:
+            raise RulesError(f"{directory}: holds no rule files; expected some of {_file_list()}")
+    return RuleBase(
+        lexicon=_lexicon(raw["lexicon"]),
+        tasks=_tasks(raw["tasks"]),
+        clarify_tree=_get(raw["tasks"], "clarify", dict)["tree"],
+        thresholds=_thresholds(raw["thresholds"]),
+        safety=_safety(raw["safety"]),
+        motion=_motion(raw["motion"]),
+        sources=tuple(sources),
+    )
+
+
+def _file_list() -> str:
+    return ", ".join(f"{n}.yaml" for n in RULE_FILES)
+
+
+def _read(path: Path) -> LineDict:
+    try:
+        data = load_yaml_with_lines(path)
+    except ValueError as exc:
+        raise RulesError(str(exc)) from exc
+    except OSError as exc:
+        raise RulesError(f"{path}: cannot read: {exc}") from exc
+    if not isinstance(data, LineDict):
+        raise RulesError(f"{path}:1: a rule file must be a mapping")
+    return data
+
+
+def _merge(base: Any, over: Any) -> Any:
+    if isinstance(base, dict) and isinstance(over, dict):
+        merged = LineDict(base)
+        merged.line, merged.source = getattr(over, "line", 0), getattr(over, "source", "")
+        merged.key_lines = {**getattr(base, "key_lines", {}), **getattr(over, "key_lines", {})}
+        for key, value in over.items():
+            merged[key] = _merge(base[key], value) if key in base else value
+        return merged
+    return over
+
+
+def _get(node: Any, key: str, kind: type | tuple[type, ...], what: str | None = None) -> Any:
+    if not isinstance(node, dict) or key not in node:
+        raise RulesError(f"{where(node)}: missing '{key}'")
+    value = node[key]
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+            raise RulesError(f"{where(node, key)}: {key}: must be a number")
+        return float(value)
+    if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
+        raise RulesError(f"{where(node, key)}: {key}: must be {what or getattr(kind, '__name__', kind)}")
+    return value
+
+
+def _phrases(node: dict, key: str) -> list[str]:
+    value = _get(node, key, list, "a list of words")
+    for item in value:
+        if not isinstance(item, str) or not item.strip():
+            raise RulesError(f"{where(value, 0)}: {key}: every entry must be a non-empty string")
+    return [v.lower() for v in value]
+
+
+def _table(node: dict, key: str) -> dict[tuple[str, ...], str]:
+    table: dict[tuple[str, ...], str] = {}
+    mapping = _get(node, key, dict, "a mapping of name -> list of phrases")
+    for canonical, phrases in mapping.items():
+        if not isinstance(phrases, list) or not all(isinstance(p, str) for p in phrases):
+            raise RulesError(f"{where(mapping, canonical)}: {key}.{canonical}: must be a list of phrases")
+        for phrase in phrases:
+            table[_words(phrase)] = str(canonical)
+    return table
+
+
+def _lexicon(d: dict) -> Lexicon:
+    nouns = _table(d, "nouns")
+    for noun in _get(d, "nouns", dict):
+        nouns.setdefault(_words(str(noun)), str(noun))
+    colors: dict[str, str] = {}
+    for canonical, words in _get(d, "colors", dict).items():
+        for word in words or []:
+            colors[word.lower()] = str(canonical)
+        colors.setdefault(str(canonical), str(canonical))
+    sizes: dict[str, tuple[str, str]] = {}
+    size_table = _get(d, "sizes", dict)
+    for canonical, spec in size_table.items():
+        end = _get(spec, "end", str)
+        if end not in ("smallest", "largest"):
+            raise RulesError(f"{where(spec, 'end')}: sizes.{canonical}.end: must be smallest or largest")
+        for word in _phrases(spec, "words"):
+            sizes[word] = (str(canonical), end)
+    articles = _get(d, "articles", dict)
+    pronouns = {_words(p): "it" for p in _phrases(d, "pronouns")}
+    return Lexicon(
+        verbs=_table(d, "verbs"),
+        particles=frozenset(_phrases(d, "particles")),
+        nouns=nouns,
+        fixed_classes=frozenset(_phrases(d, "fixed_classes")),
+        colors=colors,
+        sizes=sizes,
+        prepositions=_table(d, "prepositions"),
+        definite=frozenset(_phrases(articles, "definite")),
+        indefinite=frozenset(_phrases(articles, "indefinite")),
+        fillers=frozenset(_phrases(d, "fillers")),
+        user_words=frozenset(_phrases(d, "user_words")),
+        pronouns=pronouns,
+        conjunctions=tuple(sorted((_words(c) for c in _phrases(d, "conjunctions")), key=len, reverse=True)),
+    )
+
+
+def _tasks(d: dict) -> dict[str, TaskRule]:
+    tasks: dict[str, TaskRule] = {}
+    for name, spec in _get(d, "tasks", dict).items():
+        if not isinstance(spec, dict):
+            raise RulesError(f"{where(d['tasks'], name)}: tasks.{name}: must be a mapping with 'tree'")
+        unknown = set(spec) - {"tree", "needs", "kind", "destination_default"}
+        if unknown:
+            key = sorted(unknown)[0]
+            raise RulesError(f"{where(spec, key)}: tasks.{name}.{key}: unknown key")
+        needs = tuple(spec.get("needs", ["target"]))
+        for need in needs:
+            if need not in ("target", "destination"):
+                raise RulesError(f"{where(spec, 'needs')}: tasks.{name}.needs: {need!r} is not target/destination")
+        kind = spec.get("kind", "simple_action")
+        if kind not in ("simple_action", "complex_task"):
+            raise RulesError(f"{where(spec, 'kind')}: tasks.{name}.kind: must be simple_action or complex_task")
+        tasks[str(name)] = TaskRule(
+            name=str(name),
+            tree=_get(spec, "tree", str),
+            needs=needs,
+            kind=kind,
+            destination_default=spec.get("destination_default"),
+        )
+    return tasks
+
+
+def _thresholds(d: dict) -> Thresholds:
+    conf = _get(d, "confidence", dict)
+    high, medium, low = (_get(conf, k, float) for k in ("high", "medium", "low"))
+    if not 0.0 <= low <= medium <= high <= 1.0:
+        raise RulesError(f"{where(conf)}: confidence: need 0 <= low <= medium <= high <= 1")
+    weights = _get(conf, "weights", dict)
+    lang = _get(d, "language", dict)
+    grounding = _get(d, "grounding", dict)
+    return Thresholds(
+        high=high,
+        medium=medium,
+        low=low,
+        weights={k: _get(weights, k, float) for k in ("perception", "language", "grounding")},
+        unknown_word_penalty=_get(lang, "unknown_word_penalty", float),
+        ambiguity_ratio=_get(grounding, "ambiguity_ratio", float),
+        min_score=_get(grounding, "min_score", float),
+        noun_scores={
+            k: _get(_get(grounding, "noun_scores", dict), k, float)
+            for k in ("class", "alias", "category", "generic")
+        },
+    )
+
+
+def _vec3(node: dict, key: str) -> tuple[float, float, float]:
+    value = _get(node, key, list, "3 numbers")
+    if len(value) != 3 or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+        raise RulesError(f"{where(node, key)}: {key}: must be 3 numbers")
+    return (float(value[0]), float(value[1]), float(value[2]))
+
+
+def _safety(d: dict) -> SafetyLimits:
+    limits = _get(d, "limits", dict)
+    workspace = _get(limits, "workspace", dict)
+    guards = tuple(_phrases(d, "guards"))
+    for guard in guards:
+        if guard not in GUARD_NAMES:
+            raise RulesError(f"{where(d, 'guards')}: guards: unknown guard {guard!r} (known: {', '.join(GUARD_NAMES)})")
+    timeouts_node = _get(d, "action_timeouts_s", dict)
+    timeouts = {str(k): _get(timeouts_node, k, float) for k in timeouts_node}
+    if "default" not in timeouts:
+        raise RulesError(f"{where(timeouts_node)}: action_timeouts_s: needs a 'default'")
+    scale = _get(limits, "velocity_scale", float)
+    if not 0 < scale <= 1:
+        raise RulesError(f"{where(limits, 'velocity_scale')}: velocity_scale: must be in (0, 1]")
+    return SafetyLimits(
+        payload_kg=_get(limits, "payload_kg", float),
+        workspace_min=_vec3(workspace, "min"),
+        workspace_max=_vec3(workspace, "max"),
+        collision_clearance_m=_get(limits, "collision_clearance_m", float),
+        gripper_margin_m=_get(limits, "gripper_margin_m", float),
+        velocity_scale=scale,
+        unknown_weight_kg=_get(limits, "unknown_weight_kg", float),
+        guards=guards,
+        action_timeouts_s=timeouts,
+    )
+
+
+def _motion(d: dict) -> Motion:
+    grasp, ik, execution = (_get(d, k, dict) for k in ("grasp", "ik", "execution"))
+    tick = _get(execution, "tick_s", float)
+    if tick <= 0:
+        raise RulesError(f"{where(execution, 'tick_s')}: tick_s: must be positive")
+    return Motion(
+        approach_m=_get(grasp, "approach_m", float),
+        lift_m=_get(grasp, "lift_m", float),
+        finger_depth_m=_get(grasp, "finger_depth_m", float),
+        place_clearance_m=_get(grasp, "place_clearance_m", float),
+        handover_standoff_m=_get(grasp, "handover_standoff_m", float),
+        handover_max_reach_m=_get(grasp, "handover_max_reach_m", float),
+        ik_tolerance=_get(ik, "tolerance", float),
+        ik_max_iterations=_get(ik, "max_iterations", int),
+        ik_restarts=_get(ik, "restarts", int),
+        ik_time_budget_ms=_get(ik, "time_budget_ms", float),
+        ik_seed=_get(ik, "seed", int),
+        tick_s=tick,
+        max_ticks=_get(execution, "max_ticks", int),
+        gripper_speed_mps=_get(execution, "gripper_speed_mps", float),
+    )

@@ -1,0 +1,86 @@
+# The words bt_vla understands. Every list is matched case-insensitively; multi-word phrases are
+# matched before single words ("pick up" before "pick"). A --rules DIR lexicon.yaml is merged over this
+# one: new keys extend, same keys replace.
+
+# task -> the phrases that name it. The task names are looked up in tasks.yaml.
+verbs:
+  pick_up: [pick up, pick, grab, take, grasp, lift, get, collect, seize]
+  place: [put, place, set, put down, set down, lay, drop off, stand]
+  bring: [bring, fetch, hand, give, pass, deliver, get me, hand me, give me, pass me, bring me]
+  move: [move, shift, transfer, relocate, carry]
+
+# particles that may trail the object: "pick the cup up", "put the cup down"
+particles: [up, down]
+
+# noun -> synonyms. Scene classes, aliases and categories are nouns too, without being listed here.
+nouns:
+  cup: [mug, teacup, beaker]
+  bottle: [flask, jar]
+  tray: [platter, serving tray]
+  bowl: [dish]
+  plate: [saucer]
+  can: [tin, soda can]
+  box: [carton, package]
+  table: [desk, counter, worktop]
+  block: [cube, brick]
+  ball: [sphere]
+  apple: []
+  banana: []
+  book: []
+  sponge: []
+  knife: []
+  anvil: []
+  object: [thing, item, something, one]
+
+# classes that are furniture, surfaces or receptacles: `fixed` defaults to true for them when a
+# scene object does not say
+fixed_classes: [table, counter, shelf, tray, sink, microwave, cabinet, bin, floor, desk]
+
+# colour -> the words that name it
+colors:
+  red: [red, crimson, scarlet, maroon]
+  blue: [blue, navy, azure, cyan]
+  green: [green, lime, olive]
+  yellow: [yellow, golden]
+  white: [white, ivory]
+  black: [black, dark]
+  orange: [orange]
+  purple: [purple, violet]
+  pink: [pink]
+  brown: [brown]
+  grey: [grey, gray, silver]
+
+# size words, compared with the other objects of the same class: "smallest" end or "largest" end
+sizes:
+  small: {words: [small, little, tiny, short, smaller, smallest, mini], end: smallest}
+  large: {words: [large, big, tall, huge, larger, bigger, biggest, largest, taller, tallest], end: largest}
+
+# spatial prepositions. For tasks that take a destination, the first of these starts the destination;
+# for the others it starts a relation on the target ("the cup on the tray").
+prepositions:
+  "on": ["on", onto, on top of, upon, over]
+  in: [in, into, inside, within]
+  to: [to, towards, toward]
+  near: [near, next to, beside, by, close to]
+  left_of: [left of, to the left of, on the left of]
+  right_of: [right of, to the right of, on the right of]
+  in_front_of: [in front of]
+  behind: [behind, in back of]
+
+articles:
+  definite: [the, that, this, those, these, my, your]
+  indefinite: [a, an, some, any, another]
+
+# words that carry no meaning for the task (politeness, fillers)
+# ("to" before the verb, as in "I want you to pick up ...", is dropped too)
+fillers: [please, could, would, can, will, you, kindly, robot, just, now, go, ahead, ok, okay, hey, for,
+          i, want, need, like, thanks, thank, "yes", also, carefully, gently, quickly, of, course, first, finally]
+
+# words that mean the person (the scene's `user` point)
+user_words: [me, us, myself, user]
+
+# pronouns that refer back to the previous target inside one instruction
+pronouns: [it, that, them, this one, that one]
+
+# words that join two steps into a multi-step instruction
+conjunctions: [and then, after that, then, and, afterwards, next]

@@ -1,0 +1,20 @@
+# Motion and simulation parameters used to compute grasp poses and to run the kinematic world.
+grasp:
+  approach_m: 0.10        # pre-grasp stand-off above the grasp point
+  lift_m: 0.12            # how far the object is lifted after closing
+  finger_depth_m: 0.03    # how far below the object's top the fingertips close (at most half its height)
+  place_clearance_m: 0.005  # gap left under a placed object
+  handover_standoff_m: 0.25 # the hand stops this far short of the user point
+  handover_max_reach_m: 0.65 # ... and never further than this from the shoulder
+
+ik:
+  tolerance: 1.0e-6       # pose error norm (log6) that counts as solved
+  max_iterations: 80
+  restarts: 8             # random restarts after the seeded attempt
+  time_budget_ms: 0       # per pose; 0 = bounded by the restart count only, so runs are reproducible
+  seed: 7                 # RNG seed of the restarts, so runs are deterministic
+
+execution:
+  tick_s: 0.1             # simulated seconds per tick
+  max_ticks: 3000         # a run that has not ended by then is halted and the fail-safe runs
+  gripper_speed_mps: 0.1  # finger opening speed

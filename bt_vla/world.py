@@ -1,0 +1,76 @@
+"""The kinematic world a tree acts on: object poses, the arm's joints, the gripper, and the clock.
+
+It is a simulation of what the real robot would do: motions move the joints along interpolated paths,
+a closed gripper carries its object with the hand, and releasing leaves the object where it was put.
+The scene it starts from is never modified.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from bt_vla.clock import Clock, SimClock
+from bt_vla.robot import Robot
+from bt_vla.scene import Scene, SceneObject
+
+
+@dataclass
+class Held:
+    object_id: str
+    offset_in_hand: np.ndarray  # object centre in the end-effector frame
+
+
+@dataclass
+class World:
+    scene: Scene
+    robot: Robot
+    clock: Clock
+    q: np.ndarray
+    objects: dict[str, SceneObject]
+    gripper_opening: float = 0.0
+    held: Held | None = None
+    estop: bool = False
+    moved: list[str] = field(default_factory=list)
+
+    @classmethod
+    def start(cls, scene: Scene, robot: Robot, clock: Clock | None = None) -> World:
+        return cls(
+            scene=scene,
+            robot=robot,
+            clock=clock or SimClock(),
+            q=robot.q_home.copy(),
+            objects={o.id: o for o in scene.objects},
+            estop=scene.estop,
+        )
+
+    def object(self, object_id: str) -> SceneObject:
+        return self.objects[object_id]
+
+    def hand_position(self) -> np.ndarray:
+        return self.robot.ee_pose(self.q).translation.copy()
+
+    def set_joints(self, q: np.ndarray) -> None:
+        self.q = np.asarray(q, dtype=float).copy()
+        if self.held is not None:
+            hand = self.robot.ee_pose(self.q)
+            centre = hand.act(self.held.offset_in_hand)
+            self.objects[self.held.object_id] = self.objects[self.held.object_id].moved_to(centre)
+
+    def attach(self, object_id: str) -> None:
+        hand = self.robot.ee_pose(self.q)
+        centre = np.array(self.objects[object_id].position)
+        self.held = Held(object_id, hand.actInv(centre))
+        if object_id not in self.moved:
+            self.moved.append(object_id)
+
+    def detach(self) -> str | None:
+        held, self.held = self.held, None
+        return held.object_id if held else None
+
+    def held_object(self) -> SceneObject | None:
+        return self.objects[self.held.object_id] if self.held else None
+
+    def final_positions(self) -> dict[str, list[float]]:
+        return {oid: [round(float(v), 4) for v in self.objects[oid].position] for oid in self.moved}

@@ -1,0 +1,96 @@
+"""``yaml.safe_load`` that remembers line numbers, so refusals can say ``file:line: message``.
+
+Mappings come back as ``LineDict`` (with ``.line`` and ``.key_lines``) and sequences as ``LineList``
+(with ``.line`` and ``.item_lines``). Only the safe constructors are used.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+
+class LineDict(dict):
+    line: int = 0
+    source: str = ""
+    key_lines: dict[Any, int]
+
+    def line_of(self, key: Any) -> int:
+        return self.key_lines.get(key, self.line)
+
+
+class LineList(list):
+    line: int = 0
+    source: str = ""
+    item_lines: list[int]
+
+    def line_of(self, index: int) -> int:
+        return self.item_lines[index] if 0 <= index < len(self.item_lines) else self.line
+
+
+class _LineLoader(yaml.SafeLoader):
+    pass
+
+
+def _construct_mapping(loader: _LineLoader, node: yaml.MappingNode) -> LineDict:
+    loader.flatten_mapping(node)
+    result = LineDict()
+    result.line = node.start_mark.line + 1
+    result.key_lines = {}
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        if key in result:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key {key!r}", key_node.start_mark
+            )
+        result[key] = loader.construct_object(value_node, deep=True)
+        result.key_lines[key] = key_node.start_mark.line + 1
+    return result
+
+
+def _construct_sequence(loader: _LineLoader, node: yaml.SequenceNode) -> LineList:
+    result = LineList(loader.construct_object(child, deep=True) for child in node.value)
+    result.line = node.start_mark.line + 1
+    result.item_lines = [child.start_mark.line + 1 for child in node.value]
+    return result
+
+
+_LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+_LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
+
+
+def load_yaml_with_lines(path: Path) -> Any:
+    """Parse one YAML file; a syntax error becomes ``ValueError('file:line: ...')``."""
+    text = path.read_text(encoding="utf-8")
+    try:
+        data = yaml.load(text, Loader=_LineLoader)  # noqa: S506 - _LineLoader subclasses SafeLoader
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark else 0
+        raise ValueError(f"{path}:{line}: invalid YAML: {exc.problem or exc}") from exc
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{path}: invalid YAML: {exc}") from exc
+    _stamp(data, str(path))
+    return data
+
+
+def where(node: Any, key: Any = None) -> str:
+    """``file:line`` of a mapping key or sequence item (or of the node itself)."""
+    if isinstance(node, LineDict):
+        return f"{node.source}:{node.line_of(key) if key is not None else node.line}"
+    if isinstance(node, LineList):
+        return f"{node.source}:{node.line_of(key) if isinstance(key, int) else node.line}"
+    return "<rules>"
+
+
+def _stamp(node: Any, source: str) -> None:
+    if isinstance(node, LineDict):
+        node.source = source
+        for value in node.values():
+            _stamp(value, source)
+    elif isinstance(node, LineList):
+        node.source = source
+        for value in node:
+            _stamp(value, source)

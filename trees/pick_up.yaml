@@ -1,0 +1,38 @@
+name: pick_up
+doc: Pick an object up from where it rests and hold it above its place.
+params:
+  target: {required: true, doc: id of the object to pick up}
+root:
+  fallback:
+    name: pick_up_or_hold
+    memory: true
+    children:
+      - sequence:
+          name: pick_steps
+          memory: true
+          children:
+            - ground: {ref: $target, as: target}
+            - confidence: {}
+            # prove it is safe and feasible before anything moves
+            - graspable: {object: target}
+            - payload_ok: {object: target}
+            - gripper_fits: {object: target}
+            - reachable: {object: target, for: grasp}
+            - safety:
+                child:
+                  timeout:
+                    seconds: 30
+                    child:
+                      sequence:
+                        name: grasp_motion
+                        memory: true
+                        children:
+                          - open_gripper: {}
+                          - move_to: {pose: pre_grasp, object: target}
+                          - move_to: {pose: grasp, object: target}
+                          - close_gripper: {object: target}
+                          - lift: {object: target}
+      # fail-safe: stop and hold still
+      - safety:
+          child:
+            hold_position: {}
