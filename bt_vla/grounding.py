@@ -70,7 +70,12 @@ class Grounder:
         if ref.indefinite:
             # any fitting object will do: prefer the best fit, then the most confidently perceived
             return Grounding(ref, "unique", best.object_id, tuple(fitting), (), best.score)
-        tied = tuple(c.object_id for c in fitting if c.score >= self.t.ambiguity_ratio * best.score)
+        tied = tuple(
+            sorted(
+                (c.object_id for c in fitting if c.score >= self.t.ambiguity_ratio * best.score),
+                key=lambda i: (-objects[i].position[1], objects[i].position[0], i),  # left to right, front first
+            )
+        )
         if len(tied) > 1:
             return Grounding(ref, "ambiguous", None, tuple(fitting), tied, best.score * (1 - runner_up / best.score / 2))
         margin = 1.0 - 0.5 * (runner_up / best.score) ** 2

@@ -40,8 +40,6 @@ def solve_chain(
     worst = 0.0
     for name, pose in poses:
         point = pose.translation
-        if not in_workspace(ctx, point):
-            return ChainResult(False, solutions, f"{name} pose {_fmt(point)} is outside the workspace box", total_ms)
         distance = float(np.linalg.norm(point - shoulder))
         if distance > robot.config.reach_m:
             return ChainResult(
@@ -51,6 +49,8 @@ def solve_chain(
                 f"{robot.config.reach_m:.3f} m reach of {robot.name}",
                 total_ms,
             )
+        if not in_workspace(ctx, point):
+            return ChainResult(False, solutions, f"{name} pose {_fmt(point)} is outside the workspace box", total_ms)
         result = ctx.solver.solve(pose, q)
         total_ms += result.time_ms
         ctx.ik_ms += result.time_ms
@@ -68,6 +68,14 @@ def solve_chain(
     return ChainResult(True, solutions, f"IK {len(poses)} poses in {total_ms:.1f} ms, error {worst:.1g}", total_ms)
 
 
+def group_failures(failures: list[tuple[str, str]]) -> list[str]:
+    """'a: why; b: why' -> 'a, b: why' so one reason shared by several grasps is said once."""
+    grouped: dict[str, list[str]] = {}
+    for name, why in failures:
+        grouped.setdefault(why, []).append(name)
+    return [f"{', '.join(names)}: {why}" for why, names in grouped.items()]
+
+
 def plan_grasp(ctx: RunContext, obj: SceneObject) -> tuple[GraspCandidate | None, ChainResult | None, list[str]]:
     """First fitting grasp candidate whose pre-grasp, grasp and lift poses all solve (cached per object pose)."""
     cached = ctx.grasps.get(obj.id)
@@ -80,18 +88,18 @@ def plan_grasp(ctx: RunContext, obj: SceneObject) -> tuple[GraspCandidate | None
     robot = ctx.world.robot
     limits = ctx.rules.safety
     opening = robot.config.gripper.max_opening_m
-    failures: list[str] = []
+    failures: list[tuple[str, str]] = []
     for candidate in grasp_candidates(obj, ctx.rules.motion, opening, limits.gripper_margin_m):
         if not candidate.fits:
-            failures.append(f"{candidate.name}: {candidate.width:.3f} m does not fit the {opening:.3f} m gripper")
+            failures.append((candidate.name, f"{candidate.width:.3f} m does not fit the {opening:.3f} m gripper"))
             continue
         chain = solve_chain(ctx, list(candidate.poses().items()), ctx.world.q, obj.id)
         if chain.ok:
             ctx.poses.update(chain.solutions)
-            ctx.grasps[obj.id] = (obj.position, candidate, chain.detail, tuple(failures))
-            return candidate, chain, failures
-        failures.append(f"{candidate.name}: {chain.detail}")
-    return None, None, failures
+            ctx.grasps[obj.id] = (obj.position, candidate, chain.detail, tuple(group_failures(failures)))
+            return candidate, chain, group_failures(failures)
+        failures.append((candidate.name, chain.detail))
+    return None, None, group_failures(failures)
 
 
 def plan_place(ctx: RunContext, obj: SceneObject, goal: np.ndarray) -> ChainResult:
