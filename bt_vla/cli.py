@@ -42,10 +42,14 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
 
-    run = sub.add_parser("run", help="decide and run an instruction against a scene",
-                         description="Decide and run INSTRUCTION against a scene file; prints a summary or, "
-                         "with --json, the decision record.", epilog=EPILOG,
-                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    run = sub.add_parser(
+        "run",
+        help="decide and run an instruction against a scene",
+        description="Decide and run INSTRUCTION against a scene file; prints a summary or, "
+        "with --json, the decision record.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     run.add_argument("instruction", help='what the robot should do, e.g. "pick up the red cup"')
     run.add_argument("--scene", required=True, help="scene file (YAML/JSON) or a bundled scene name (kitchen)")
     run.add_argument("--robot", help="robot config name (panda) or path; default: the scene's robot, else panda")
@@ -94,11 +98,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("bt-vla: interrupted", file=sys.stderr)
         return 130
-    except Exception as exc:  # noqa: BLE001 - a bug: say so, without a traceback unless asked
+    except Exception as exc:
         if getattr(args, "debug", False):
             traceback.print_exc()
-        print(f"bt-vla: internal error: {type(exc).__name__}: {exc}"
-              + ("" if getattr(args, "debug", False) else " (run with --debug for the traceback)"), file=sys.stderr)
+        print(
+            f"bt-vla: internal error: {type(exc).__name__}: {exc}"
+            + ("" if getattr(args, "debug", False) else " (run with --debug for the traceback)"),
+            file=sys.stderr,
+        )
         return EXIT_INTERNAL
 
 
@@ -189,8 +196,11 @@ def _show(args: argparse.Namespace) -> int:
         req = "required" if decl.get("required") else f"default {decl.get('default')!r}"
         print(f"  param {name} ({req}): {decl.get('doc', '')}")
     root = library.build(spec.name, None, {p: f"${p}" for p in spec.params})
-    print(py_trees.display.unicode_tree(root) if "utf" in (sys.stdout.encoding or "").lower()
-          else py_trees.display.ascii_tree(root))
+    print(
+        py_trees.display.unicode_tree(root)
+        if "utf" in (sys.stdout.encoding or "").lower()
+        else py_trees.display.ascii_tree(root)
+    )
     return 0
 
 

@@ -104,23 +104,54 @@ class Engine:
         timing["ik"] = ctx.ik_ms
         timing["tree"] = (t3 - t2) * 1e3
         timing["total"] = (t3 - t0) * 1e3
-        return self._record(instruction, scene, robot, parsed, resolution, confidence, ctx, trace, question,
-                            candidates, tasks, statuses, timing)
+        return self._record(
+            instruction,
+            scene,
+            robot,
+            parsed,
+            resolution,
+            confidence,
+            ctx,
+            trace,
+            question,
+            candidates,
+            tasks,
+            statuses,
+            timing,
+        )
 
     def _confidence(self, language: float, resolution: Resolution, world: World) -> Confidence:
         ids = [i for s in resolution.steps for i in (s.target, s.destination) if i and i != "user"]
         perception = min((world.objects[i].confidence for i in ids), default=None)
         groundings = [g.confidence for g in resolution.groundings if g.status == "unique"]
         if perception is None:
-            perception = max((world.objects[c.object_id].confidence
-                              for g in resolution.groundings for c in g.candidates), default=1.0)
-        grounding = min(groundings) if groundings else (
-            max((g.confidence for g in resolution.groundings), default=0.0) if resolution.groundings else 1.0
+            perception = max(
+                (world.objects[c.object_id].confidence for g in resolution.groundings for c in g.candidates),
+                default=1.0,
+            )
+        grounding = (
+            min(groundings)
+            if groundings
+            else (max((g.confidence for g in resolution.groundings), default=0.0) if resolution.groundings else 1.0)
         )
         return combine(perception, language, grounding, self.rules.thresholds)
 
-    def _record(self, instruction, scene, robot, parsed, resolution, confidence, ctx, trace, question,
-                candidates, tasks, statuses, timing) -> DecisionRecord:
+    def _record(
+        self,
+        instruction,
+        scene,
+        robot,
+        parsed,
+        resolution,
+        confidence,
+        ctx,
+        trace,
+        question,
+        candidates,
+        tasks,
+        statuses,
+        timing,
+    ) -> DecisionRecord:
         if question is not None:
             decision = "safety_error" if ctx.violation else "request_clarification"
             outcome = "not_run"
@@ -169,8 +200,9 @@ class Engine:
         )
 
 
-def decide(instruction: str, scene: Scene | str | Path, robot: str | None = None,
-           rules_dir: str | Path | None = None) -> DecisionRecord:
+def decide(
+    instruction: str, scene: Scene | str | Path, robot: str | None = None, rules_dir: str | Path | None = None
+) -> DecisionRecord:
     """One-shot convenience: build an engine, load the scene if given a path, decide."""
     engine = Engine(rules_dir=rules_dir, robot=robot)
     if not isinstance(scene, Scene):

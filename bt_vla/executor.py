@@ -21,12 +21,18 @@ def run_tree(root: py_trees.behaviour.Behaviour, ctx: RunContext, trace: list[di
         try:
             for node in root.tick():
                 _note(node, ctx.tick, last, trace)
-        except Exception as exc:  # noqa: BLE001 - contained by design
+        except Exception as exc:
             message = f"exception while ticking {root.name}: {type(exc).__name__}: {exc}"
             ctx.errors.append(message)
             ctx.reasons.append(message)
-            trace.append({"tick": ctx.tick, "node": getattr(root, "path", root.name), "status": "FAILURE",
-                          "message": message})
+            trace.append(
+                {
+                    "tick": ctx.tick,
+                    "node": getattr(root, "path", root.name),
+                    "status": "FAILURE",
+                    "message": message,
+                }
+            )
             return _fail_safe(root, ctx, last, trace)
         clock.advance()
         if root.status in (Status.SUCCESS, Status.FAILURE):
@@ -42,7 +48,7 @@ def _fail_safe(root, ctx: RunContext, last, trace) -> Status:
         try:
             for node in root.children[-1].tick():
                 _note(node, ctx.tick, last, trace)
-        except Exception as exc:  # noqa: BLE001
+        except Exception as exc:
             ctx.errors.append(f"fail-safe raised {type(exc).__name__}: {exc}")
         ctx.world.clock.advance()
     ctx.failsafe = ctx.failsafe or "hold_position"
@@ -54,5 +60,11 @@ def _note(node, tick: int, last: dict, trace: list[dict]) -> None:
     if node.status == Status.INVALID or last.get(id(node)) == state:
         return
     last[id(node)] = state
-    trace.append({"tick": tick, "node": getattr(node, "path", node.name), "status": node.status.name,
-                  "message": node.feedback_message})
+    trace.append(
+        {
+            "tick": tick,
+            "node": getattr(node, "path", node.name),
+            "status": node.status.name,
+            "message": node.feedback_message,
+        }
+    )

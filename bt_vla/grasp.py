@@ -27,8 +27,8 @@ def top_down_rotation(closing_axis: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class GraspCandidate:
-    name: str              # "top_y", "top_x", ... (closing along that object axis)
-    width: float           # object extent between the fingers
+    name: str  # "top_y", "top_x", ... (closing along that object axis)
+    width: float  # object extent between the fingers
     fits: bool
     pre_grasp: pin.SE3
     grasp: pin.SE3

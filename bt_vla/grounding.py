@@ -38,8 +38,8 @@ class Grounding:
     reference: Reference
     status: str
     chosen: str | None
-    candidates: tuple[Candidate, ...]   # every fitting object, best first
-    tied: tuple[str, ...]               # the ones the robot cannot choose between (ambiguous only)
+    candidates: tuple[Candidate, ...]  # every fitting object, best first
+    tied: tuple[str, ...]  # the ones the robot cannot choose between (ambiguous only)
     confidence: float
 
     def to_dict(self) -> dict[str, object]:
@@ -73,11 +73,17 @@ class Grounder:
         tied = tuple(
             sorted(
                 (c.object_id for c in fitting if c.score >= self.t.ambiguity_ratio * best.score),
-                key=lambda i: (-objects[i].position[1], objects[i].position[0], i),  # left to right, front first
+                key=lambda i: (
+                    -objects[i].position[1],
+                    objects[i].position[0],
+                    i,
+                ),  # left to right, front first
             )
         )
         if len(tied) > 1:
-            return Grounding(ref, "ambiguous", None, tuple(fitting), tied, best.score * (1 - runner_up / best.score / 2))
+            return Grounding(
+                ref, "ambiguous", None, tuple(fitting), tied, best.score * (1 - runner_up / best.score / 2)
+            )
         margin = 1.0 - 0.5 * (runner_up / best.score) ** 2
         return Grounding(ref, "unique", best.object_id, tuple(fitting), (), best.score * margin)
 
@@ -140,7 +146,9 @@ class Grounder:
                 return True
         return False
 
-    def _apply_sizes(self, ref: Reference, candidates: list[Candidate], objects: dict[str, SceneObject]) -> list[Candidate]:
+    def _apply_sizes(
+        self, ref: Reference, candidates: list[Candidate], objects: dict[str, SceneObject]
+    ) -> list[Candidate]:
         alive = [c for c in candidates if c.score > 0]
         if len(alive) < 2:
             return candidates

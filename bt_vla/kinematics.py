@@ -20,8 +20,8 @@ from bt_vla.robot import Robot
 class IKResult:
     success: bool
     q: np.ndarray
-    error: float            # norm of the 6-D log error at the end (m / rad mixed, as Pinocchio's log6)
-    position_error: float   # metres
+    error: float  # norm of the 6-D log error at the end (m / rad mixed, as Pinocchio's log6)
+    position_error: float  # metres
     iterations: int
     restarts: int
     time_ms: float

@@ -83,9 +83,11 @@ class _Parser:
                 while j < len(tokens) and (
                     tokens[j] == "," or tokens[j] in self.lex.fillers or _match(tokens, j, self.conjunctions)
                 ):
-                    j += 1 if tokens[j] == "," or tokens[j] in self.lex.fillers else _match(
-                        tokens, j, self.conjunctions
-                    )[1]
+                    j += (
+                        1
+                        if tokens[j] == "," or tokens[j] in self.lex.fillers
+                        else _match(tokens, j, self.conjunctions)[1]
+                    )
                 if j < len(tokens) and _match(tokens, j, self.lex.verbs) and current:
                     steps.append(current)
                     current = []
@@ -129,9 +131,7 @@ class _Parser:
         while rest and self._is_filler(rest[-1]) and rest[-1] not in self.lex.user_words:
             rest.pop()
         rule = self.rules.tasks.get(task)
-        takes_destination = rule is not None and (
-            "destination" in rule.needs or rule.destination_default is not None
-        )
+        takes_destination = rule is not None and ("destination" in rule.needs or rule.destination_default is not None)
         target_tokens, dest_tokens, placement = rest, None, None
         if takes_destination:
             for k in range(len(rest)):
@@ -171,8 +171,13 @@ class _Parser:
                     head, head_unknown = self.noun_phrase(tokens[:k], allow_relation=False)
                     other, other_unknown = self.noun_phrase(tokens[k + prep[1] :], allow_relation=True)
                     if head is not None and other is not None:
-                        head = Reference(**{**head.__dict__, "relation": Relation(prep[0], other),
-                                            "text": " ".join(tokens)})
+                        head = Reference(
+                            **{
+                                **head.__dict__,
+                                "relation": Relation(prep[0], other),
+                                "text": " ".join(tokens),
+                            }
+                        )
                     return head, head_unknown + other_unknown
         content = [t for t in tokens if not (t in self.lex.fillers and t not in self.lex.user_words)]
         text = " ".join(tokens)
@@ -245,6 +250,4 @@ def parse(text: str, rules: RuleBase, vocabulary: Vocabulary | None = None) -> P
     confidence = (1.0 - rules.thresholds.unknown_word_penalty) ** len(unknown)
     if any(s.task is None for s in steps):
         confidence *= 0.5
-    return ParsedInstruction(
-        text=text, steps=tuple(steps), language_confidence=confidence, unknown_words=unknown
-    )
+    return ParsedInstruction(text=text, steps=tuple(steps), language_confidence=confidence, unknown_words=unknown)

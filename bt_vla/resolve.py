@@ -73,14 +73,22 @@ class Resolver:
         res.reasons.append(reason)
 
     def _step(
-        self, intent: Intent, scene: Scene, objects: dict[str, SceneObject], previous: str | None, res: Resolution
+        self,
+        intent: Intent,
+        scene: Scene,
+        objects: dict[str, SceneObject],
+        previous: str | None,
+        res: Resolution,
     ) -> GroundedStep | None:
         rules = self.rules
         if intent.task is None:
             if intent.unknown_words:
                 word = intent.unknown_words[0]
-                self._ask(res, f"I don't know how to '{word}'. I can {_verbs(rules)} things: what should I do?",
-                          f"no known verb in '{intent.text}' (unknown: {', '.join(intent.unknown_words)})")
+                self._ask(
+                    res,
+                    f"I don't know how to '{word}'. I can {_verbs(rules)} things: what should I do?",
+                    f"no known verb in '{intent.text}' (unknown: {', '.join(intent.unknown_words)})",
+                )
             else:
                 self._ask(res, f"What should I do? I can {_verbs(rules)} things.", f"no verb in '{intent.text}'")
             return None
@@ -94,8 +102,11 @@ class Resolver:
             task = "bring"
         rule = rules.tasks.get(task)
         if rule is None:
-            self._ask(res, f"I know the word '{verb}' but have no behaviour for it yet. I can {_verbs(rules)} things.",
-                      f"task '{task}' has no entry in tasks.yaml")
+            self._ask(
+                res,
+                f"I know the word '{verb}' but have no behaviour for it yet. I can {_verbs(rules)} things.",
+                f"task '{task}' has no entry in tasks.yaml",
+            )
             return None
         if intent.target is None:
             self._ask(res, f"What should I {verb}?", f"'{intent.text}' names no object")
@@ -114,16 +125,22 @@ class Resolver:
                 return None
             if destination_ref.user:
                 if scene.user is None:
-                    self._ask(res, "Where are you? The scene has no user point to bring things to.",
-                              "the scene has no 'user' point")
+                    self._ask(
+                        res,
+                        "Where are you? The scene has no user point to bring things to.",
+                        "the scene has no 'user' point",
+                    )
                     return None
                 destination = "user"
             else:
                 placement = intent.placement or "on"
                 if placement not in ("on", "in", "to"):
-                    self._ask(res, f"I can put things on or in something, not {placement.replace('_', ' ')} it. "
-                              f"Where should I put the {objects[target].label()}?",
-                              f"placement '{placement}' is not supported")
+                    self._ask(
+                        res,
+                        f"I can put things on or in something, not {placement.replace('_', ' ')} it. "
+                        f"Where should I put the {objects[target].label()}?",
+                        f"placement '{placement}' is not supported",
+                    )
                     return None
                 destination = self._ground(destination_ref, scene, objects, previous, res, "destination", target)
                 if destination is None:
@@ -156,15 +173,21 @@ class Resolver:
         res.groundings.append(grounding)
         if grounding.status == "none":
             wanted = Reference(**{**ref.__dict__, "definite": False}).describe()
-            self._ask(res, f"I can't see {wanted}. {_what_i_see(objects)}",
-                      f"nothing in the scene fits '{ref.text}' ({role})")
+            self._ask(
+                res,
+                f"I can't see {wanted}. {_what_i_see(objects)}",
+                f"nothing in the scene fits '{ref.text}' ({role})",
+            )
             return None
         if grounding.status == "ambiguous":
             noun = ref.noun_word if ref.noun_word and ref.noun not in self.rules.lexicon.generic_nouns else "one"
             phrases = describe_candidates(grounding.tied, objects)
-            self._ask(res, f"Which {noun}: {join_or(phrases)}?",
-                      f"'{ref.text}' fits {len(grounding.tied)} objects equally well: {', '.join(grounding.tied)}",
-                      grounding.tied)
+            self._ask(
+                res,
+                f"Which {noun}: {join_or(phrases)}?",
+                f"'{ref.text}' fits {len(grounding.tied)} objects equally well: {', '.join(grounding.tied)}",
+                grounding.tied,
+            )
             return None
         chosen = grounding.chosen
         assert chosen is not None

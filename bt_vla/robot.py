@@ -18,7 +18,18 @@ from bt_vla.errors import RobotConfigError
 from bt_vla.resources import example_robot_data_dir, resolve_named, robots_dir
 from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, where
 
-_CONFIG_KEYS = {"name", "doc", "model", "end_effector", "gripper", "home", "lock_joints", "base", "shoulder", "reach_m"}
+_CONFIG_KEYS = {
+    "name",
+    "doc",
+    "model",
+    "end_effector",
+    "gripper",
+    "home",
+    "lock_joints",
+    "base",
+    "shoulder",
+    "reach_m",
+}
 
 
 @dataclass(frozen=True)
@@ -85,8 +96,7 @@ class Robot:
             refs = reference_configurations(self.model)
             if config.home not in refs:
                 raise RobotConfigError(
-                    f"{config.source}: home: no SRDF group_state {config.home!r} "
-                    f"(found: {', '.join(refs) or 'none'})"
+                    f"{config.source}: home: no SRDF group_state {config.home!r} (found: {', '.join(refs) or 'none'})"
                 )
             return np.array(refs[config.home], dtype=float)
         q = np.array(config.home, dtype=float)

@@ -304,8 +304,7 @@ def _thresholds(d: dict) -> Thresholds:
         ambiguity_ratio=_get(grounding, "ambiguity_ratio", float),
         min_score=_get(grounding, "min_score", float),
         noun_scores={
-            k: _get(_get(grounding, "noun_scores", dict), k, float)
-            for k in ("class", "alias", "category", "generic")
+            k: _get(_get(grounding, "noun_scores", dict), k, float) for k in ("class", "alias", "category", "generic")
         },
     )
 

@@ -100,9 +100,12 @@ class _Checker:
     # -- nodes ---------------------------------------------------------------------------------
     def node(self, raw: Any, line: int) -> NodeDecl | None:
         if not isinstance(raw, LineDict) or len(raw) != 1:
-            self.err(getattr(raw, "line", line), "a node is a mapping with one key, its type (e.g. `ground: {ref: $target}`)")
+            self.err(
+                getattr(raw, "line", line),
+                "a node is a mapping with one key, its type (e.g. `ground: {ref: $target}`)",
+            )
             return None
-        (ntype, args), = raw.items()
+        ((ntype, args),) = raw.items()
         line = raw.line_of(ntype)
         if args is None:
             args = LineDict()
@@ -135,7 +138,10 @@ class _Checker:
             elif "child" not in args:
                 self.err(line, f"decorator '{ntype}' needs exactly one 'child'")
             elif isinstance(args["child"], LineList):
-                self.err(args.line_of("child"), f"decorator '{ntype}' takes exactly one child, got a list of {len(args['child'])}")
+                self.err(
+                    args.line_of("child"),
+                    f"decorator '{ntype}' takes exactly one child, got a list of {len(args['child'])}",
+                )
             else:
                 decl = self.node(args["child"], args.line_of("child"))
                 if decl is not None:
@@ -158,7 +164,10 @@ class _Checker:
             return None
         for key in args:
             if key not in ("tree", "params", "name"):
-                self.err(args.line_of(key), f"subtree takes tree, params and name, not '{key}'{_suggest(str(key), ['tree', 'params', 'name'])}")
+                self.err(
+                    args.line_of(key),
+                    f"subtree takes tree, params and name, not '{key}'{_suggest(str(key), ['tree', 'params', 'name'])}",
+                )
         params = args.get("params") or {}
         if not isinstance(params, dict):
             self.err(args.line_of("params"), "subtree 'params' must be a mapping")
@@ -172,7 +181,9 @@ class _Checker:
         for key, value in values.items():
             if key not in spec.params:
                 known = list(spec.params)
-                hint = _suggest(str(key), known) or (f" (it takes: {', '.join(known)})" if known else " (it takes none)")
+                hint = _suggest(str(key), known) or (
+                    f" (it takes: {', '.join(known)})" if known else " (it takes none)"
+                )
                 self.err(args.line_of(key), f"'{ntype}' has no parameter '{key}'{hint}")
                 continue
             self.check_value(ntype, key, spec.params[key], value, args.line_of(key))
@@ -190,14 +201,20 @@ class _Checker:
         if not ok:
             self.err(line, f"'{ntype}.{key}' must be a {param.type}, got {value!r}")
         elif param.choices and value not in param.choices:
-            self.err(line, f"'{ntype}.{key}' must be one of {', '.join(param.choices)}, got {value!r}"
-                     f"{_suggest(str(value), list(param.choices))}")
+            self.err(
+                line,
+                f"'{ntype}.{key}' must be one of {', '.join(param.choices)}, got {value!r}"
+                f"{_suggest(str(value), list(param.choices))}",
+            )
 
     def check_ref(self, value: Any, line: int) -> bool:
         if isinstance(value, str) and value.startswith("$"):
             if value[1:] not in self.params:
-                self.err(line, f"'{value}' does not name a parameter of this tree"
-                         f"{_suggest(value[1:], list(self.params))} (declared: {', '.join(self.params) or 'none'})")
+                self.err(
+                    line,
+                    f"'{value}' does not name a parameter of this tree"
+                    f"{_suggest(value[1:], list(self.params))} (declared: {', '.join(self.params) or 'none'})",
+                )
             return True
         return False
 
@@ -205,20 +222,27 @@ class _Checker:
     def guarded(self, node: NodeDecl, guarded: bool) -> None:
         spec = lookup(node.type)
         if spec is not None and spec.is_action and not guarded:
-            self.err(node.line, f"action '{node.type}' has no safety decorator above it; wrap it (or its branch) in `safety:`")
+            self.err(
+                node.line,
+                f"action '{node.type}' has no safety decorator above it; wrap it (or its branch) in `safety:`",
+            )
         for child in node.children:
             self.guarded(child, guarded or node.type == "safety")
 
     def failsafe(self, root: NodeDecl) -> None:
-        message = ("tree has no fail-safe fallback: its root must be a `fallback` whose last child is a "
-                   "`safety` decorator over a safe action (hold_position or retreat)")
+        message = (
+            "tree has no fail-safe fallback: its root must be a `fallback` whose last child is a "
+            "`safety` decorator over a safe action (hold_position or retreat)"
+        )
         if root.type != "fallback" or not root.children:
             self.err(root.line, message)
             return
         last = root.children[-1]
         leaves = list(_leaves(last))
-        if last.type != "safety" or not leaves or not all(
-            (s := lookup(leaf.type)) is not None and s.kind == "safe_action" for leaf in leaves
+        if (
+            last.type != "safety"
+            or not leaves
+            or not all((s := lookup(leaf.type)) is not None and s.kind == "safe_action" for leaf in leaves)
         ):
             self.err(last.line, message)
 
@@ -269,12 +293,13 @@ class TreeLibrary:
     def _check_references(self, spec: TreeSpec, stack: list[str]) -> None:
         for sub, line in spec.subtrees:
             if sub in stack:
-                cycle = " -> ".join([*stack[stack.index(sub):], sub])
+                cycle = " -> ".join([*stack[stack.index(sub) :], sub])
                 raise TreeLoadError([f"{spec.source}:{line}: subtree cycle: {cycle}"])
             if not self.path_of(sub).is_file():
                 known = sorted(p.stem for p in self.directory.glob("*.yaml"))
-                raise TreeLoadError([f"{spec.source}:{line}: subtree '{sub}' not found in {self.directory}"
-                                     f"{_suggest(sub, known)}"])
+                raise TreeLoadError(
+                    [f"{spec.source}:{line}: subtree '{sub}' not found in {self.directory}{_suggest(sub, known)}"]
+                )
             sub_spec = self._specs.get(sub) or load_tree_spec(self.path_of(sub))
             self._specs.setdefault(sub, sub_spec)
             self._check_references(sub_spec, [*stack, sub])
@@ -300,8 +325,9 @@ class TreeLibrary:
         root.name = name if spec.root.name is None else spec.root.name
         return root
 
-    def _build(self, spec: TreeSpec, decl: NodeDecl, ctx: Any, values: dict[str, Any], prefix: str,
-               names: set[str]) -> py_trees.behaviour.Behaviour:
+    def _build(
+        self, spec: TreeSpec, decl: NodeDecl, ctx: Any, values: dict[str, Any], prefix: str, names: set[str]
+    ) -> py_trees.behaviour.Behaviour:
         def resolve(v: Any) -> Any:
             return values.get(v[1:]) if isinstance(v, str) and v.startswith("$") else v
 

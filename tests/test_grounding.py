@@ -42,8 +42,12 @@ def test_nothing_fits(grounder, kitchen):
 
 
 def test_alias_and_category_nouns(grounder, kitchen):
-    assert grounder.ground(Reference("the red mug", noun="cup", noun_word="mug", colors=("red",), definite=True),
-                           kitchen).chosen == "red_cup"
+    assert (
+        grounder.ground(
+            Reference("the red mug", noun="cup", noun_word="mug", colors=("red",), definite=True), kitchen
+        ).chosen
+        == "red_cup"
+    )
     g = grounder.ground(Reference("a drink", noun="drink", definite=False), kitchen)
     assert g.chosen == "water_bottle"
     assert g.candidates[0].score == pytest.approx(0.8)
@@ -56,7 +60,10 @@ def test_attribute_adjective(grounder, kitchen):
 
 def test_size_words_compare_within_class(grounder):
     scene = _scene(_o("big", "cup", (0.4, 0.1, 0.06), size=(0.09, 0.09, 0.12)), _o("small", "cup", (0.4, -0.1, 0.04)))
-    assert grounder.ground(Reference("the small cup", noun="cup", sizes=("small",), definite=True), scene).chosen == "small"
+    assert (
+        grounder.ground(Reference("the small cup", noun="cup", sizes=("small",), definite=True), scene).chosen
+        == "small"
+    )
     assert grounder.ground(Reference("the big cup", noun="cup", sizes=("large",), definite=True), scene).chosen == "big"
 
 
@@ -66,8 +73,12 @@ def test_relation_on(grounder):
         _o("cup_on_tray", "cup", (0.5, 0.0, 0.07)),
         _o("cup_on_table", "cup", (0.3, 0.3, 0.05)),
     )
-    ref = Reference("the cup on the tray", noun="cup", definite=True,
-                    relation=Relation("on", Reference("the tray", noun="tray", definite=True)))
+    ref = Reference(
+        "the cup on the tray",
+        noun="cup",
+        definite=True,
+        relation=Relation("on", Reference("the tray", noun="tray", definite=True)),
+    )
     assert grounder.ground(ref, scene).chosen == "cup_on_tray"
 
 

@@ -47,8 +47,11 @@ def test_ik_is_deterministic(panda):
 
 def test_robot_base_offset_moves_targets(panda):
     moved = panda.with_base(pin.SE3(np.eye(3), np.array([0.2, 0.0, 0.0])))
-    np.testing.assert_allclose(moved.ee_pose(panda.q_home).translation - panda.ee_pose(panda.q_home).translation,
-                               [0.2, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(
+        moved.ee_pose(panda.q_home).translation - panda.ee_pose(panda.q_home).translation,
+        [0.2, 0.0, 0.0],
+        atol=1e-12,
+    )
 
 
 def test_grasp_candidates_respect_gripper_opening(kitchen, rules):
@@ -65,5 +68,5 @@ def test_grasp_candidates_respect_gripper_opening(kitchen, rules):
 
 
 def test_unknown_robot_is_a_clear_error():
-    with pytest.raises(RobotConfigError, match="robot 'r2d2' not found .*bundled robots: panda"):
+    with pytest.raises(RobotConfigError, match=r"robot .r2d2. not found .*bundled robots: panda"):
         load_robot_config("r2d2")

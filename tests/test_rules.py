@@ -43,7 +43,11 @@ def test_override_dir_extends_and_overrides(tmp_path):
         ("thresholds.yaml", "confidence:\n  low: 0.95\n", "need 0 <= low <= medium <= high <= 1"),
         ("thresholds.yaml", "confidence:\n  high: lots\n", "thresholds.yaml:2: high: must be a number"),
         ("safety.yaml", "guards: [estop, moon]\n", "unknown guard 'moon'"),
-        ("tasks.yaml", "tasks:\n  dance: {tree: dance, needs: [music]}\n", "'music' is not target/destination"),
+        (
+            "tasks.yaml",
+            "tasks:\n  dance: {tree: dance, needs: [music]}\n",
+            "'music' is not target/destination",
+        ),
         ("lexicon.yaml", "verbs: [oops\n", "lexicon.yaml:2: invalid YAML"),
         ("motion.yaml", "execution:\n  tick_s: 0\n", "tick_s: must be positive"),
         ("extra.yaml", "a: 1\n", "extra.yaml: not a rule file"),

@@ -10,7 +10,13 @@ from .conftest import SCENES
 
 
 def _obj(**over):
-    base = {"id": "cup", "class": "cup", "position": [0.4, 0.0, 0.05], "size": [0.07, 0.07, 0.1], "confidence": 0.9}
+    base = {
+        "id": "cup",
+        "class": "cup",
+        "position": [0.4, 0.0, 0.05],
+        "size": [0.07, 0.07, 0.1],
+        "confidence": 0.9,
+    }
     base.update(over)
     return base
 
@@ -47,7 +53,10 @@ def test_json_scene(tmp_path):
 @pytest.mark.parametrize(
     ("objects", "message"),
     [
-        ([_obj(), _obj(id="b"), _obj(id="c", size=[0.1, -0.1, 0.1])], "s.yaml: objects[2].size: must be 3 positive numbers"),
+        (
+            [_obj(), _obj(id="b"), _obj(id="c", size=[0.1, -0.1, 0.1])],
+            "s.yaml: objects[2].size: must be 3 positive numbers",
+        ),
         ([_obj(size=[0.1, 0.1])], "objects[0].size: must be 3 positive numbers"),
         ([_obj(position=[0.1, float("nan"), 0.0])], "objects[0].position: must be 3 finite numbers"),
         ([_obj(position=[0.1, float("inf"), 0.0])], "objects[0].position: must be 3 finite numbers"),
@@ -55,7 +64,10 @@ def test_json_scene(tmp_path):
         ([_obj(confidence=-0.1)], "objects[0].confidence: must be a number in [0, 1]"),
         ([_obj(), _obj()], "objects[1].id: duplicate id 'cup' (first used by objects[0])"),
         ([_obj(colour="red")], "objects[0].colour: unknown key (did you mean 'color'?)"),
-        ([{"id": "x", "class": "cup", "size": [1, 1, 1], "confidence": 1}], "objects[0].position: is required"),
+        (
+            [{"id": "x", "class": "cup", "size": [1, 1, 1], "confidence": 1}],
+            "objects[0].position: is required",
+        ),
         ([_obj(weight=-2)], "objects[0].weight: must be a non-negative number (kg)"),
         ([_obj(fixed="yes")], "objects[0].fixed: must be true or false"),
         ([_obj(confidence=True)], "objects[0].confidence: must be a number in [0, 1]"),
@@ -78,8 +90,14 @@ def test_invalid_objects_name_file_object_and_field(tmp_path, objects, message):
         ({"objects": [_obj()], "estop": "no"}, "estop: must be true or false"),
         ({"objects": [_obj()], "user": [1, 2]}, "user: must be 3 finite numbers"),
         ({"objects": [_obj()], "robot": {"name": "panda", "base": [0, 0]}}, "robot.base: must be 3 numbers"),
-        ({"detected_objects": {"obj_1": {"class": "cup", "size": [1, 1, 1], "confidence": 2, "position": [0, 0, 0]}}},
-         "detected_objects.obj_1.confidence: must be a number in [0, 1]"),
+        (
+            {
+                "detected_objects": {
+                    "obj_1": {"class": "cup", "size": [1, 1, 1], "confidence": 2, "position": [0, 0, 0]}
+                }
+            },
+            "detected_objects.obj_1.confidence: must be a number in [0, 1]",
+        ),
         ([1, 2], "must be a mapping"),
     ],
 )
@@ -94,5 +112,5 @@ def test_missing_and_malformed_files(tmp_path):
         load_scene(tmp_path / "nope.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("objects: [unclosed")
-    with pytest.raises(SceneError, match="bad.yaml: not valid YAML"):
+    with pytest.raises(SceneError, match=r"bad\.yaml: not valid YAML"):
         load_scene(bad)

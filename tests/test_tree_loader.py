@@ -82,12 +82,16 @@ def test_unresolvable_param_reference(tmp_path):
 def test_action_without_safety_decorator_names_file_and_line():
     path = DATA / "unguarded" / "grab_unguarded.yaml"
     msgs = problems(path)
-    assert msgs == [f"{path}:14: action 'close_gripper' has no safety decorator above it; "
-                    "wrap it (or its branch) in `safety:`"]
+    assert msgs == [
+        f"{path}:14: action 'close_gripper' has no safety decorator above it; wrap it (or its branch) in `safety:`"
+    ]
 
 
 def test_tree_without_failsafe_fallback(tmp_path):
-    path = write(tmp_path, "t", """
+    path = write(
+        tmp_path,
+        "t",
+        """
         name: t
         doc: no fail-safe
         root:
@@ -95,10 +99,14 @@ def test_tree_without_failsafe_fallback(tmp_path):
             memory: true
             children:
               - confidence: {}
-        """)
+        """,
+    )
     assert any("tree has no fail-safe fallback" in p for p in problems(path))
     # a fallback whose last child is a normal action is not a fail-safe either
-    path = write(tmp_path, "u", """
+    path = write(
+        tmp_path,
+        "u",
+        """
         name: u
         doc: last child not safe
         root:
@@ -107,7 +115,8 @@ def test_tree_without_failsafe_fallback(tmp_path):
             children:
               - confidence: {}
               - safety: {child: {open_gripper: {}}}
-        """)
+        """,
+    )
     assert any("tree has no fail-safe fallback" in p for p in problems(path))
 
 

@@ -82,8 +82,13 @@ class Action(Leaf):
 _POSE = Param("str", required=True, doc="a pose planned by a reachable node: pre_grasp, grasp, lift, pre_place, ...")
 
 
-@register("move_to", "action", {"pose": _POSE, "object": Param("str", doc="symbol, for the record")}, moves=True,
-          doc="Move the hand to a planned pose along an interpolated joint path.")
+@register(
+    "move_to",
+    "action",
+    {"pose": _POSE, "object": Param("str", doc="symbol, for the record")},
+    moves=True,
+    doc="Move the hand to a planned pose along an interpolated joint path.",
+)
 class MoveTo(Action):
     pose_name: str | None = None
 
@@ -102,14 +107,24 @@ class MoveTo(Action):
         return self.succeed(f"at {name} (hand within {error * 1000:.2f} mm)")
 
 
-@register("lift", "action", {"object": Param("str", default="target")}, moves=True,
-          doc="Raise the grasped object to the planned lift pose.")
+@register(
+    "lift",
+    "action",
+    {"object": Param("str", default="target")},
+    moves=True,
+    doc="Raise the grasped object to the planned lift pose.",
+)
 class Lift(MoveTo):
     pose_name = "lift"
 
 
-@register("place", "action", {"object": Param("str", default="target")}, moves=True,
-          doc="Lower the held object to the planned place pose.")
+@register(
+    "place",
+    "action",
+    {"object": Param("str", default="target")},
+    moves=True,
+    doc="Lower the held object to the planned place pose.",
+)
 class Place(MoveTo):
     pose_name = "place"
 
@@ -123,8 +138,13 @@ class OpenGripper(Action):
         return self.succeed(f"gripper open ({self.ctx.world.gripper_opening:.3f} m)")
 
 
-@register("close_gripper", "action", {"object": Param("str", default="target")}, moves=True,
-          doc="Close the gripper on the object and attach it to the hand.")
+@register(
+    "close_gripper",
+    "action",
+    {"object": Param("str", default="target")},
+    moves=True,
+    doc="Close the gripper on the object and attach it to the hand.",
+)
 class CloseGripper(Action):
     def prepare(self) -> None:
         ctx = self.ctx
@@ -185,20 +205,32 @@ class Retreat(Action):
         return self.succeed("backed away")
 
 
-@register("hold_position", "safe_action", {}, doc="Stop and hold still. Ends its branch in FAILURE, so a "
-          "fail-safe never hides that the task did not complete.")
+@register(
+    "hold_position",
+    "safe_action",
+    {},
+    doc="Stop and hold still. Ends its branch in FAILURE, so a fail-safe never hides that the task did not complete.",
+)
 class HoldPosition(Leaf):
     def step(self) -> Status:
         self.ctx.failsafe = self.ctx.failsafe or "hold_position"
         self.ctx.plan.append(
-            {"action": "hold_position", "target": None, "params": {},
-             "q": [round(float(v), 5) for v in self.ctx.world.q]}
+            {
+                "action": "hold_position",
+                "target": None,
+                "params": {},
+                "q": [round(float(v), 5) for v in self.ctx.world.q],
+            }
         )
         return self.fail("holding position: the task did not complete")
 
 
-@register("ask", "action", {"question": Param("str", required=True, doc="the question for the person")},
-          doc="Ask the person a question instead of acting.")
+@register(
+    "ask",
+    "action",
+    {"question": Param("str", required=True, doc="the question for the person")},
+    doc="Ask the person a question instead of acting.",
+)
 class Ask(Leaf):
     def step(self) -> Status:
         self.ctx.question = str(self.params["question"])

@@ -29,7 +29,7 @@ class Leaf(py_trees.behaviour.Behaviour):
         self._start_error = None
         try:
             self.start()
-        except Exception as exc:  # noqa: BLE001 - contained by design
+        except Exception as exc:
             self._start_error = exc
 
     def update(self) -> Status:
@@ -37,7 +37,7 @@ class Leaf(py_trees.behaviour.Behaviour):
             return self._contain(self._start_error)
         try:
             return self.step()
-        except Exception as exc:  # noqa: BLE001 - contained by design
+        except Exception as exc:
             return self._contain(exc)
 
     # to override --------------------------------------------------------------------------------

@@ -17,7 +17,10 @@ register_composite(
     "parallel",
     {
         "policy": Param(
-            "str", required=True, choices=("success_on_all", "success_on_one"), doc="when the parallel succeeds"
+            "str",
+            required=True,
+            choices=("success_on_all", "success_on_one"),
+            doc="when the parallel succeeds",
         )
     },
     "Tick all children every tick (py_trees Parallel).",

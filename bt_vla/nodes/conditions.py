@@ -104,7 +104,9 @@ class GripperFits(Leaf):
         margin = self.ctx.rules.safety.gripper_margin_m
         narrowest = min(obj.size[0], obj.size[1])
         passed = narrowest + margin <= opening
-        detail = f"{obj.id} is {narrowest:.3f} m at its narrowest; the gripper opens {opening:.3f} m (margin {margin} m)"
+        detail = (
+            f"{obj.id} is {narrowest:.3f} m at its narrowest; the gripper opens {opening:.3f} m (margin {margin} m)"
+        )
         self.ctx.check("gripper_fits", passed, detail)
         return self.succeed(detail) if passed else self.fail(detail)
 

@@ -58,7 +58,10 @@ class Safety(py_trees.decorators.Decorator):
         if "estop" in guards and world.estop:
             failed = ("estop", "the emergency stop is engaged")
         elif "workspace" in guards and not in_workspace(ctx, world.hand_position()):
-            failed = ("workspace", f"the hand at {np.round(world.hand_position(), 3).tolist()} left the workspace")
+            failed = (
+                "workspace",
+                f"the hand at {np.round(world.hand_position(), 3).tolist()} left the workspace",
+            )
         elif "payload" in guards and world.held is not None:
             held = world.held_object()
             limit = min(ctx.rules.safety.payload_kg, world.robot.config.gripper.payload_kg)
@@ -67,7 +70,7 @@ class Safety(py_trees.decorators.Decorator):
                 failed = ("payload", f"holding {held.id} of {weight:g} kg, over the {limit:g} kg limit")
         if failed is None:
             return None
-        ctx.check(*failed)
+        ctx.check(failed[0], False, failed[1])
         return f"safety guard '{failed[0]}' fired: {failed[1]}"
 
 

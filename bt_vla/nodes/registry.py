@@ -16,7 +16,7 @@ KINDS = ("condition", "action", "safe_action", "decorator", "composite")
 
 @dataclass(frozen=True)
 class Param:
-    type: str = "str"                    # str | float | int | bool | list
+    type: str = "str"  # str | float | int | bool | list
     required: bool = False
     default: Any = None
     doc: str = ""
@@ -30,7 +30,7 @@ class NodeSpec:
     cls: type | None
     params: dict[str, Param] = field(default_factory=dict)
     doc: str = ""
-    moves: bool = False                  # does it move the robot? (safe actions that don't, always may run)
+    moves: bool = False  # does it move the robot? (safe actions that don't, always may run)
 
     @property
     def is_action(self) -> bool:

@@ -1,0 +1,154 @@
+"""End to end through the real CLI (``python cli.py`` and the installed ``bt-vla`` script)."""
+
+import json
+import re
+
+import pytest
+
+from .conftest import DATA, ROOT, run_cli, run_json
+
+
+def test_run_summary_acts_on_the_red_cup():
+    proc = run_cli("run", "pick up the red cup", "--scene", "scenes/kitchen.yaml")
+    assert proc.returncode == 0, proc.stderr
+    assert "simple_action" in proc.stdout and "red_cup" in proc.stdout
+    assert "✓ reachable" in proc.stdout and "outcome     success" in proc.stdout
+    assert proc.stderr == ""
+
+
+@pytest.mark.parametrize(
+    ("instruction", "scene", "code", "decision"),
+    [
+        ("pick up the red cup", "kitchen", 0, "simple_action"),
+        ("pick up the red cup", "two_red_cups", 3, "request_clarification"),
+        ("pick up a red cup", "two_red_cups", 0, "simple_action"),
+        ("pick up the anvil", "heavy_object", 4, "safety_error"),
+        ("pick up the red cup", "out_of_reach", 4, "safety_error"),
+        ("put the red cup on the tray", "kitchen", 0, "simple_action"),
+        ("pick up the cup and put it on the tray", "kitchen", 3, "request_clarification"),
+        ("put the red cup on the tray", "seed_example", 0, "simple_action"),
+    ],
+)
+def test_json_record_and_exit_codes(instruction, scene, code, decision):
+    record, proc = run_json("run", instruction, "--scene", f"scenes/{scene}.yaml")
+    assert proc.returncode == code, proc.stderr
+    assert record["schema"] == "bt_vla.decision/1" and record["decision"] == decision
+    assert set(record) >= {
+        "instruction",
+        "decision",
+        "task",
+        "targets",
+        "destination",
+        "candidates",
+        "question",
+        "confidence",
+        "requires_confirmation",
+        "plan",
+        "safety",
+        "final_positions",
+        "outcome",
+        "reasons",
+        "trace",
+        "timing_ms",
+    }
+
+
+def test_json_stdout_is_one_document_and_place_moves_the_cup():
+    record, proc = run_json("run", "put the red cup on the tray", "--scene", "kitchen")
+    json.loads(proc.stdout)  # the whole of stdout parses
+    assert proc.stdout.lstrip().startswith("{") and proc.stdout.rstrip().endswith("}")
+    assert record["final_positions"]["red_cup"][:2] == pytest.approx([0.60, -0.35], abs=1e-3)
+
+
+def test_installed_script_is_the_same_program():
+    a, _ = run_json("run", "bring me the blue bottle", "--scene", "scenes/kitchen.yaml")
+    proc = run_cli("run", "bring me the blue bottle", "--scene", "scenes/kitchen.yaml", "--json", entry="bt-vla")
+    assert proc.returncode == 0, proc.stderr
+    b = json.loads(proc.stdout)
+    for r in (a, b):
+        r.pop("timing_ms")
+    assert _no_ms(a) == _no_ms(b)
+
+
+def _no_ms(record):
+    return re.sub(r"\d+(\.\d+)? ms", "<ms>", json.dumps(record))
+
+
+def test_bad_scene_is_exit_2_with_a_message_not_a_traceback(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        "objects:\n  - {id: a, class: cup, position: [0, 0, 0], size: [0.1, 0.1, 0.1], confidence: 0.9}\n"
+        "  - {id: b, class: cup, position: [0, 0, 0], size: [0.1, 0.1, 0.1], confidence: 0.9}\n"
+        "  - {id: c, class: cup, position: [0, 0, 0], size: [0.1, -1, 0.1], confidence: 0.9}\n"
+    )
+    proc = run_cli("run", "pick up the cup", "--scene", str(bad))
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == f"bt-vla: error: {bad}: objects[2].size: must be 3 positive numbers"
+    assert "Traceback" not in proc.stderr and proc.stdout == ""
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["run", "pick up the cup", "--scene", "nope.yaml"], "nope.yaml: scene file not found"),
+        (["run", "pick up the cup", "--scene", "kitchen", "--robot", "r2d2"], "robot 'r2d2' not found"),
+        (["run", "", "--scene", "kitchen"], "the instruction is empty"),
+        (["run", "pick up the cup", "--scene", "kitchen", "--rules", "nowhere"], "--rules must be a folder"),
+        (["run", "pick up the cup"], "the following arguments are required: --scene"),
+        ([], "usage: bt-vla"),
+    ],
+)
+def test_bad_input_exit_2(args, message):
+    proc = run_cli(*args)
+    assert proc.returncode == 2
+    assert message in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_rules_override_from_the_cli(tmp_path):
+    (tmp_path / "safety.yaml").write_text("limits:\n  payload_kg: 0.1\n")
+    record, proc = run_json("run", "pick up the red cup", "--scene", "kitchen", "--rules", str(tmp_path))
+    assert proc.returncode == 4 and record["decision"] == "safety_error"
+    assert "limit 0.1 kg" in record["safety"][-1]["detail"]
+
+
+def test_trace_flag_prints_the_ticks():
+    proc = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--trace")
+    assert "trace" in proc.stdout and "pick_up/move_to[grasp]" in proc.stdout
+
+
+def test_check_accepts_bundled_trees_and_rejects_an_unguarded_action():
+    ok = run_cli("check", "trees/")
+    assert ok.returncode == 0 and "trees/pick_up.yaml: ok" in ok.stdout
+    path = DATA / "unguarded" / "grab_unguarded.yaml"
+    bad = run_cli("check", str(path))
+    assert bad.returncode == 2
+    assert f"{path}:14: action 'close_gripper' has no safety decorator above it" in bad.stdout
+    assert "1 tree file(s) checked, 1 with problems" in bad.stderr
+
+
+def test_show_prints_the_tree():
+    proc = run_cli("show", "trees/pick_up.yaml")
+    assert proc.returncode == 0
+    assert proc.stdout.startswith("pick_up: ")
+    for node in ("pick_up_or_hold", "reachable[grasp]", "move_to[pre_grasp]", "hold_position"):
+        assert node in proc.stdout
+
+
+def test_parse_prints_the_intent():
+    proc = run_cli("parse", "could you please pick up the small cup")
+    assert proc.returncode == 0
+    intent = json.loads(proc.stdout)
+    step = intent["steps"][0]
+    assert step["task"] == "pick_up" and step["target"]["sizes"] == ["small"] and step["target"]["noun"] == "cup"
+    proc = run_cli("parse", "pick up the florp")
+    assert json.loads(proc.stdout)["unknown_words"] == ["florp"]
+
+
+def test_nodes_lists_the_registry():
+    proc = run_cli("nodes")
+    assert proc.returncode == 0 and "move_to  [action]" in proc.stdout and "safety  [decorator]" in proc.stdout
+
+
+def test_cli_runs_from_another_directory(tmp_path):
+    proc = run_cli("run", "pick up the red cup", "--scene", str(ROOT / "scenes" / "kitchen.yaml"), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr

@@ -1,0 +1,247 @@
+"""Decisions on the example scenes, with the real Panda model."""
+
+import re
+
+import numpy as np
+import pytest
+
+from bt_vla.engine import Engine
+from bt_vla.scene import scene_from_dict
+
+from .conftest import SCENES
+
+
+def scene(engine, name):
+    return engine.load_scene(SCENES / f"{name}.yaml")
+
+
+def test_pick_up_the_red_cup_acts_with_a_plan_that_reaches_it(engine, kitchen):
+    r = engine.run("pick up the red cup", kitchen)
+    assert (r.decision, r.task, r.targets, r.outcome, r.exit_code) == (
+        "simple_action",
+        "pick_up",
+        ["red_cup"],
+        "success",
+        0,
+    )
+    robot, _ = engine.robot_for(kitchen)
+    for step in r.plan:
+        assert robot.within_limits(np.array(step["q"]), tol=1e-4), step
+    grasp = next(p for p in r.plan if p["params"].get("pose") == "grasp")
+    hand = robot.ee_pose(np.array(grasp["q"])).translation
+    cup = kitchen.get("red_cup")
+    np.testing.assert_allclose(hand[:2], cup.position[:2], atol=1e-3)
+    assert cup.bottom < hand[2] < cup.top  # fingertips between the cup's bottom and top
+    assert r.final_positions["red_cup"][2] == pytest.approx(cup.position[2] + engine.rules.motion.lift_m, abs=1e-3)
+    assert all(c["passed"] for c in r.safety)
+    assert {c["check"] for c in r.safety} >= {"payload", "gripper_fits", "reachable", "graspable"}
+    assert r.confidence["level"] == "high" and not r.requires_confirmation
+    assert r.trace[0]["node"] == "pick_up/ground[target]" and r.trace[-1]["status"] == "SUCCESS"
+    assert r.grounding[0]["chosen"] == "red_cup" and r.grounding[0]["candidates"][0]["score"] == 1.0
+
+
+def test_definite_reference_with_two_red_cups_asks(engine):
+    r = engine.run("pick up the red cup", scene(engine, "two_red_cups"))
+    assert r.decision == "request_clarification" and r.exit_code == 3 and r.outcome == "not_run"
+    assert r.candidates == ["red_cup_left", "red_cup_right"]
+    assert r.question == "Which cup: the red cup on the left or the red cup on the right?"
+    assert r.plan == [] and r.targets == []
+
+
+def test_indefinite_reference_with_two_red_cups_acts(engine):
+    r = engine.run("pick up a red cup", scene(engine, "two_red_cups"))
+    assert r.decision == "simple_action" and r.outcome == "success"
+    assert r.targets == ["red_cup_right"]  # both fit; the more confidently perceived one is taken
+
+
+def test_over_payload_refuses(engine):
+    r = engine.run("pick up the anvil", scene(engine, "heavy_object"))
+    assert r.decision == "safety_error" and r.exit_code == 4
+    failed = [c for c in r.safety if not c["passed"]]
+    assert failed == [{"check": "payload", "passed": False, "detail": "anvil weighs 25 kg; limit 3 kg"}]
+    assert all(p["action"] == "hold_position" for p in r.plan)
+    assert any("payload" in reason for reason in r.reasons)
+
+
+def test_out_of_reach_refuses_with_the_reason(engine):
+    r = engine.run("pick up the red cup", scene(engine, "out_of_reach"))
+    assert r.decision == "safety_error" and r.exit_code == 4
+    (failed,) = [c for c in r.safety if not c["passed"]]
+    assert failed["check"] == "reachable" and "beyond the 0.855 m reach of panda" in failed["detail"]
+    assert not any(p["action"] == "move_to" for p in r.plan)
+
+
+def test_put_the_red_cup_on_the_tray_ends_on_the_tray(engine, kitchen):
+    r = engine.run("put the red cup on the tray", kitchen)
+    assert (r.decision, r.task, r.destination, r.outcome) == ("simple_action", "place", "tray", "success")
+    cup, tray = kitchen.get("red_cup"), kitchen.get("tray")
+    x, y, z = r.final_positions["red_cup"]
+    assert abs(x - tray.position[0]) < 1e-3 and abs(y - tray.position[1]) < 1e-3
+    assert z - cup.size[2] / 2 == pytest.approx(tray.top, abs=0.01)  # resting on the tray's top
+    actions = [p["action"] for p in r.plan]
+    assert actions.index("close_gripper") < actions.index("release")
+    assert actions[-1] == "retreat"
+
+
+def test_bring_me_the_blue_bottle_hands_it_over(engine, kitchen):
+    r = engine.run("bring me the blue bottle", kitchen)
+    assert (r.decision, r.task, r.targets, r.destination, r.outcome) == (
+        "simple_action",
+        "bring",
+        ["water_bottle"],
+        "user",
+        "success",
+    )
+    final = np.array(r.final_positions["water_bottle"])
+    start = np.array(kitchen.get("water_bottle").position)
+    user = np.array(kitchen.user)
+    assert np.linalg.norm(final - user) < np.linalg.norm(start - user) - 0.2  # carried towards the person
+
+
+def test_multi_step_instruction_is_a_complex_task(engine, kitchen):
+    r = engine.run("pick up the red cup and put it on the tray", kitchen)
+    assert r.decision == "complex_task" and r.task == ["pick_up", "place"] and r.outcome == "success"
+    assert r.targets == ["red_cup"] and r.destination == "tray"
+    assert r.final_positions["red_cup"][:2] == pytest.approx(list(kitchen.get("tray").position[:2]), abs=1e-3)
+    assert sum(p["action"] == "close_gripper" for p in r.plan) == 1  # picked once, placed while held
+
+
+def test_unknown_verb_asks_and_nothing_fits_asks(engine, kitchen):
+    r = engine.run("xyzzy the red cup", kitchen)
+    assert r.decision == "request_clarification" and "xyzzy" in r.question and r.unknown_words == ["xyzzy"]
+    r = engine.run("pick up the green cup", kitchen)
+    assert r.decision == "request_clarification"
+    assert r.question.startswith("I can't see a green cup.") and "red cup" in r.question
+
+
+def test_missing_destination_asks_where(engine, kitchen):
+    r = engine.run("put the red cup", kitchen)
+    assert r.decision == "request_clarification" and r.question == "Where should I put the red cup?"
+
+
+def test_estop_in_scene_refuses(engine):
+    s = scene_from_dict(
+        {
+            "estop": True,
+            "objects": [
+                {
+                    "id": "c",
+                    "class": "cup",
+                    "position": [0.45, 0, 0.05],
+                    "size": [0.07, 0.07, 0.1],
+                    "confidence": 0.95,
+                }
+            ],
+        }
+    )
+    r = engine.run("pick up the cup", s)
+    assert r.decision == "safety_error" and any(c["check"] == "estop" and not c["passed"] for c in r.safety)
+
+
+def test_fixed_and_oversized_objects_refuse(engine, kitchen):
+    r = engine.run("pick up the table", kitchen)
+    assert r.decision == "safety_error" and r.safety[-1]["check"] == "graspable"
+    s = scene_from_dict(
+        {
+            "objects": [
+                {
+                    "id": "box",
+                    "class": "box",
+                    "position": [0.45, 0, 0.05],
+                    "size": [0.2, 0.15, 0.1],
+                    "confidence": 0.95,
+                }
+            ]
+        }
+    )
+    r = engine.run("pick up the box", s)
+    assert r.decision == "safety_error" and r.safety[-1]["check"] == "gripper_fits"
+
+
+def test_crowded_destination_refuses_for_clearance(engine):
+    s = scene_from_dict(
+        {
+            "objects": [
+                {
+                    "id": "cup",
+                    "class": "cup",
+                    "position": [0.45, 0.1, 0.05],
+                    "size": [0.07, 0.07, 0.1],
+                    "confidence": 0.95,
+                },
+                {
+                    "id": "tray",
+                    "class": "tray",
+                    "position": [0.5, -0.2, 0.01],
+                    "size": [0.3, 0.2, 0.02],
+                    "confidence": 0.95,
+                    "fixed": True,
+                },
+                {
+                    "id": "jar",
+                    "class": "jar",
+                    "position": [0.5, -0.2, 0.07],
+                    "size": [0.06, 0.06, 0.1],
+                    "confidence": 0.95,
+                },
+            ]
+        }
+    )
+    r = engine.run("put the cup on the tray", s)
+    assert r.decision == "safety_error"
+    assert r.safety[0]["check"] == "clearance" and "jar" in r.safety[0]["detail"]
+    assert not r.plan or all(p["action"] == "hold_position" for p in r.plan)  # refused before anything moved
+
+
+@pytest.mark.parametrize(("perception", "expected"), [(0.2, "act_with_confirmation"), (0.05, "ask")])
+def test_confidence_thresholds(engine, perception, expected):
+    s = scene_from_dict(
+        {
+            "objects": [
+                {
+                    "id": "c",
+                    "class": "cup",
+                    "position": [0.45, 0, 0.05],
+                    "size": [0.07, 0.07, 0.1],
+                    "confidence": perception,
+                }
+            ]
+        }
+    )
+    r = engine.run("pick up the cup", s)
+    t = engine.rules.thresholds
+    if expected == "ask":
+        assert r.confidence["overall"] < t.low and r.decision == "request_clarification"
+        assert "not sure" in r.question
+    else:
+        assert t.low <= r.confidence["overall"] < t.medium and r.confidence["level"] == "low"
+        assert r.decision == "simple_action" and r.requires_confirmation is True
+
+
+def _strip_timings(record):
+    d = record.to_dict()
+    d.pop("timing_ms")
+    text = repr(d)
+    return re.sub(r"\d+(\.\d+)? ms", "<ms>", text)
+
+
+def test_runs_are_deterministic_and_do_not_leak(kitchen):
+    engine = Engine()
+    a = engine.run("put the red cup on the tray", kitchen)
+    engine.run("bring me the blue bottle", kitchen)
+    b = engine.run("put the red cup on the tray", kitchen)
+    assert _strip_timings(a) == _strip_timings(b)
+    assert _strip_timings(a) == _strip_timings(Engine().run("put the red cup on the tray", kitchen))
+
+
+def test_timeout_in_a_tree_gives_failure_exit_5(tmp_path, kitchen):
+    from .conftest import TREES
+
+    for name in ("place", "bring", "clarify"):
+        (tmp_path / f"{name}.yaml").write_text((TREES / f"{name}.yaml").read_text())
+    text = (TREES / "pick_up.yaml").read_text().replace("seconds: 30", "seconds: 0.5")
+    (tmp_path / "pick_up.yaml").write_text(text)
+    r = Engine(trees_dir=tmp_path).run("pick up the red cup", kitchen)
+    assert r.outcome == "failure" and r.exit_code == 5 and r.decision == "simple_action"
+    assert any("timed out" in reason for reason in r.reasons)
+    assert r.plan[-1]["action"] == "hold_position"
