@@ -25,8 +25,8 @@ class ChainResult:
 
 
 def in_workspace(ctx: RunContext, point: np.ndarray) -> bool:
-    lo, hi = np.array(ctx.rules.safety.workspace_min), np.array(ctx.rules.safety.workspace_max)
-    return bool(np.all(point >= lo) and np.all(point <= hi))
+    lo, hi = ctx.rules.safety.workspace_min, ctx.rules.safety.workspace_max
+    return all(lo[i] <= float(point[i]) <= hi[i] for i in range(3))
 
 
 def solve_chain(
