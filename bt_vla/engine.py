@@ -7,6 +7,7 @@ solvers); each ``run`` gets a fresh world, clock and context, so decisions never
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import py_trees
@@ -16,6 +17,7 @@ from bt_vla.clock import SimClock
 from bt_vla.confidence import Confidence, combine
 from bt_vla.context import RunContext
 from bt_vla.executor import run_tree
+from bt_vla.intent import ParsedInstruction
 from bt_vla.kinematics import IKSolver
 from bt_vla.parser import parse, scene_vocabulary
 from bt_vla.record import DecisionRecord
@@ -76,49 +78,29 @@ class Engine:
         confidence = self._confidence(parsed.language_confidence, resolution, world)
         ctx = RunContext(world=world, rules=self.rules, solver=solver, confidence=confidence)
         ctx.reasons.extend(resolution.reasons)
-        trace: list[dict] = []
-        question, candidates = resolution.question, resolution.candidates
-        if question is None and confidence.overall < self.rules.thresholds.low:
-            question = (
-                f"I'm not sure I understood '{instruction}' (confidence {confidence.overall:.2f}). "
-                "Could you say it another way?"
-            )
+        run = _Run(instruction, scene, robot, parsed, resolution, confidence, ctx, resolution.question)
+        if run.question is None and confidence.overall < self.rules.thresholds.low:
+            run.question = _low_confidence_question(instruction, confidence, resolution, world)
             ctx.reasons.append(
                 f"confidence {confidence.overall:.2f} is below the low threshold {self.rules.thresholds.low}"
             )
 
-        statuses: list[Status] = []
-        tasks: list[str] = []
-        if question is not None:
-            root = self.library.build(self.rules.clarify_tree, ctx, {"question": question})
-            statuses.append(run_tree(root, ctx, trace))
+        if run.question is not None:
+            root = self.library.build(self.rules.clarify_tree, ctx, {"question": run.question})
+            run.statuses.append(run_tree(root, ctx, run.trace))
         else:
             for step in resolution.steps:
-                tasks.append(step.task)
+                run.tasks.append(step.task)
                 root = self.library.build(step.tree, ctx, step.params)
-                status = run_tree(root, ctx, trace)
-                statuses.append(status)
+                status = run_tree(root, ctx, run.trace)
+                run.statuses.append(status)
                 if status != Status.SUCCESS:
                     break
         t3 = time.perf_counter()
         timing["ik"] = ctx.ik_ms
         timing["tree"] = (t3 - t2) * 1e3
         timing["total"] = (t3 - t0) * 1e3
-        return self._record(
-            instruction,
-            scene,
-            robot,
-            parsed,
-            resolution,
-            confidence,
-            ctx,
-            trace,
-            question,
-            candidates,
-            tasks,
-            statuses,
-            timing,
-        )
+        return self._record(run, timing)
 
     def _confidence(self, language: float, resolution: Resolution, world: World) -> Confidence:
         ids = [i for s in resolution.steps for i in (s.target, s.destination) if i and i != "user"]
@@ -129,75 +111,106 @@ class Engine:
                 (world.objects[c.object_id].confidence for g in resolution.groundings for c in g.candidates),
                 default=1.0,
             )
-        grounding = (
-            min(groundings)
-            if groundings
-            else (max((g.confidence for g in resolution.groundings), default=0.0) if resolution.groundings else 1.0)
-        )
+        if groundings:
+            grounding = min(groundings)
+        elif resolution.groundings:
+            grounding = max(g.confidence for g in resolution.groundings)
+        else:
+            grounding = 1.0
         return combine(perception, language, grounding, self.rules.thresholds)
 
-    def _record(
-        self,
-        instruction,
-        scene,
-        robot,
-        parsed,
-        resolution,
-        confidence,
-        ctx,
-        trace,
-        question,
-        candidates,
-        tasks,
-        statuses,
-        timing,
-    ) -> DecisionRecord:
-        if question is not None:
+    def _record(self, run: _Run, timing: dict[str, float]) -> DecisionRecord:
+        ctx, tasks, statuses = run.ctx, run.tasks, run.statuses
+        plan, final_positions = ctx.plan, ctx.world.final_positions()
+        task: str | list[str] | None
+        if run.question is not None:
             decision = "safety_error" if ctx.violation else "request_clarification"
             outcome = "not_run"
-            task: str | list[str] | None = self.rules.clarify_tree
+            task = self.rules.clarify_tree
             if not ctx.violation:
-                ctx.reasons.append(f"asked: {question}")
+                ctx.reasons.append(f"asked: {run.question}")
         else:
-            ok = bool(statuses) and all(s == Status.SUCCESS for s in statuses) and len(statuses) == len(tasks)
+            ok = len(statuses) == len(run.resolution.steps) and all(s == Status.SUCCESS for s in statuses)
+            task = tasks if len(tasks) > 1 else tasks[0]
             if ctx.violation:
                 decision = "safety_error"
+                moved = any(p["action"] != "hold_position" for p in plan)
+                if len(statuses) > 1:
+                    # every step is simulated before anything is sent to the robot: a later step's
+                    # violation refuses the whole instruction, so the earlier steps never run either
+                    ctx.reasons.append(
+                        f"step {len(statuses)} of {len(run.resolution.steps)} ({tasks[-1]}) would break a safety "
+                        "rule, so the whole instruction is refused and nothing moves"
+                    )
+                    plan, final_positions, moved = [], {}, False
+                outcome = "failure" if moved else "not_run"
             else:
                 decision = "complex_task" if len(tasks) > 1 else self.rules.tasks[tasks[0]].kind
-            moved = any(p["action"] != "hold_position" for p in ctx.plan)
-            outcome = "success" if ok else ("failure" if moved or not ctx.violation else "not_run")
-            task = tasks if len(tasks) > 1 else tasks[0]
-            if ok:
-                ctx.reasons.append(f"{' then '.join(tasks)} completed in {ctx.world.clock.now():.1f} s (simulated)")
-            elif not ctx.violation:
-                ctx.reasons.append("execution failed; the fail-safe held the robot still")
-        targets = []
-        for step in resolution.steps[: len(tasks) or len(resolution.steps)]:
+                outcome = "success" if ok else "failure"
+                if ok:
+                    ctx.reasons.append(f"{' then '.join(tasks)} completed in {ctx.world.clock.now():.1f} s (simulated)")
+                else:
+                    ctx.reasons.append("execution failed; the fail-safe held the robot still")
+        asked = run.question is not None
+        targets: list[str] = []
+        for step in run.resolution.steps[: len(tasks)]:
             if step.target not in targets:
                 targets.append(step.target)
-        destination = next((s.destination for s in reversed(resolution.steps) if s.destination), None)
+        destination = next((s.destination for s in reversed(run.resolution.steps) if s.destination), None)
         return DecisionRecord(
-            instruction=instruction,
+            instruction=run.instruction,
             decision=decision,
             task=task,
-            targets=targets if question is None else [],
-            destination=destination if question is None else None,
-            candidates=list(candidates) if question is not None else [],
-            question=question if decision == "request_clarification" else None,
-            confidence=confidence.to_dict(),
+            targets=[] if asked else targets,
+            destination=None if asked else destination,
+            candidates=list(run.resolution.candidates) if asked else [],
+            question=run.question if decision == "request_clarification" else None,
+            confidence=run.confidence.to_dict(),
             requires_confirmation=ctx.requires_confirmation,
-            plan=ctx.plan,
+            plan=plan,
             safety=ctx.safety,
-            final_positions=ctx.world.final_positions(),
+            final_positions=final_positions,
             outcome=outcome,
             reasons=ctx.reasons,
-            trace=trace,
+            trace=run.trace,
             timing_ms={k: round(v, 3) for k, v in timing.items()},
-            scene=scene.name,
-            robot=robot.name,
-            unknown_words=list(parsed.unknown_words),
-            grounding=[g.to_dict() for g in resolution.groundings],
+            scene=run.scene.name,
+            robot=run.robot.name,
+            unknown_words=list(run.parsed.unknown_words),
+            grounding=[g.to_dict() for g in run.resolution.groundings],
         )
+
+
+@dataclass
+class _Run:
+    """What one run gathers on its way to the record."""
+
+    instruction: str
+    scene: Scene
+    robot: Robot
+    parsed: ParsedInstruction
+    resolution: Resolution
+    confidence: Confidence
+    ctx: RunContext
+    question: str | None
+    tasks: list[str] = field(default_factory=list)
+    statuses: list[Status] = field(default_factory=list)
+    trace: list[dict] = field(default_factory=list)
+
+
+def _low_confidence_question(instruction: str, confidence: Confidence, resolution: Resolution, world: World) -> str:
+    """Say which part of the confidence is weak, so the person knows what to fix."""
+    weakest = min(("perception", "language", "grounding"), key=lambda k: getattr(confidence, k))
+    overall = f"(confidence {confidence.overall:.2f})"
+    if weakest == "perception" and resolution.steps:
+        obj = world.objects[resolution.steps[0].target]
+        return (
+            f"I'm not sure I see the {obj.label()} correctly (detection confidence {obj.confidence:.2f}) {overall}. "
+            "Can you confirm it is there, or point me to it?"
+        )
+    if weakest == "grounding":
+        return f"I'm not sure which object you mean {overall}. Could you describe it more precisely?"
+    return f"I'm not sure I understood '{instruction}' {overall}. Could you say it another way?"
 
 
 def decide(

@@ -56,9 +56,22 @@ class Grounder:
         self.lex = lexicon
         self.t = thresholds
 
-    def ground(self, ref: Reference, scene: Scene, objects: dict[str, SceneObject] | None = None) -> Grounding:
+    def ground(
+        self,
+        ref: Reference,
+        scene: Scene,
+        objects: dict[str, SceneObject] | None = None,
+        prefer_movable: bool = False,
+    ) -> Grounding:
+        """``prefer_movable`` halves the score of fixed objects, so "pick up something" means an object
+        that can be picked, while "pick up the table" still grounds (and is then refused)."""
         objects = objects if objects is not None else {o.id: o for o in scene.objects}
         scored = self.score_all(ref, list(objects.values()))
+        if prefer_movable:
+            scored = [
+                Candidate(c.object_id, c.score * 0.5, c.why + ", fixed") if objects[c.object_id].fixed else c
+                for c in scored
+            ]
         fitting = sorted(
             (c for c in scored if c.score >= self.t.min_score),
             key=lambda c: (-c.score, -objects[c.object_id].confidence, c.object_id),
@@ -163,7 +176,7 @@ class Grounder:
                 end = next((e for w, (s, e) in self.lex.sizes.items() if s == size), "smallest")
                 extreme = min(volumes.values()) if end == "smallest" else max(volumes.values())
                 mine = volumes[c.object_id]
-                ratio = min(mine, extreme) / max(mine, extreme)
+                ratio = min(mine, extreme) / max(mine, extreme, 1e-300)
                 if ratio > 0.87:
                     parts.append(f"{end} of its kind here")
                 else:

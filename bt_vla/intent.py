@@ -41,6 +41,8 @@ class Reference:
             return f"'{self.text}'"
         words = [*self.sizes, *self.colors, *self.adjectives, self.noun_word or self.noun or "object"]
         phrase = " ".join(words)
+        if self.relation is not None:
+            phrase += f" {self.relation.kind.replace('_', ' ')} {self.relation.reference.describe()}"
         if not article:
             return phrase
         if self.definite:
@@ -59,6 +61,7 @@ class Intent:
     destination: Reference | None
     unknown_words: tuple[str, ...] = ()
     placement: str | None = None  # the preposition that introduced the destination ("on", "in", ...)
+    negated: bool = False  # "don't pick up ..." - never acted on
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)

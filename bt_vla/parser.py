@@ -15,8 +15,8 @@ from bt_vla.errors import InstructionError
 from bt_vla.intent import Intent, ParsedInstruction, Reference, Relation
 from bt_vla.rulebase import Lexicon, RuleBase
 
-_TOKEN = re.compile(r"[a-z0-9][a-z0-9'_-]*|,")
-_SENTENCE_BREAK = re.compile(r"[.;:!?]+")
+_TOKEN = re.compile(r"[^\s,.;:!?\"()\[\]{}]+|,")
+_SENTENCE_BREAK = re.compile(r"[.;:!?]+(?=\s|$)")
 _MAX_INSTRUCTION_CHARS = 2000
 
 
@@ -43,8 +43,10 @@ def scene_vocabulary(objects: Iterable) -> Vocabulary:
 
 
 def tokenize(text: str) -> list[str]:
+    """Lower-cased words and commas; any other run of non-space characters is a token too, so words the
+    lexicon does not know (in any script) are reported rather than silently dropped."""
     text = _SENTENCE_BREAK.sub(" , ", text.lower().replace("\u2019", "'"))
-    return _TOKEN.findall(text)
+    return [t.strip("'-") or t for t in _TOKEN.findall(text)]
 
 
 def _match(tokens: Sequence[str], i: int, table: dict[tuple[str, ...], str]) -> tuple[str, int] | None:
@@ -69,6 +71,8 @@ class _Parser:
         self.conjunctions = {c: "and" for c in self.lex.conjunctions}
         self.pronoun_table = self.lex.pronouns
         self.user_table = {(w,): "user" for w in self.lex.user_words}
+        self.negations = {phrase: "not" for phrase in self.lex.negations}
+        self.spatial = {k: v for k, v in self.lex.prepositions.items() if v != "to"}
 
     # -- steps ---------------------------------------------------------------------------------
     def split_steps(self, tokens: list[str]) -> list[list[str]]:
@@ -103,21 +107,29 @@ class _Parser:
         return steps
 
     # -- one step ------------------------------------------------------------------------------
-    def step(self, tokens: list[str]) -> Intent:
+    def step(self, tokens: list[str]) -> list[Intent]:
+        """One clause -> its Intent, or one Intent per object when the clause joins several
+        ("put the red cup and the blue cup on the tray")."""
         unknown: list[str] = []
         text = " ".join(tokens)
         i = 0
         verb_match = None
+        negated = False
         while i < len(tokens):
             verb_match = _match(tokens, i, self.lex.verbs)
             if verb_match:
                 break
+            negation = _match(tokens, i, self.negations)
+            if negation:
+                negated = True
+                i += negation[1]
+                continue
             if not self._is_filler(tokens[i]) and tokens[i] != "to":
                 unknown.append(tokens[i])
             i += 1
         if verb_match is None:
             target, np_unknown = self.noun_phrase(tokens, allow_relation=True)
-            return Intent(text, None, None, target, None, tuple(np_unknown))
+            return [Intent(text, None, None, target, None, tuple(np_unknown), negated=negated)]
         task, length = verb_match
         verb = " ".join(tokens[i : i + length])
         destination: Reference | None = None
@@ -139,22 +151,42 @@ class _Parser:
                 if prep:
                     target_tokens, dest_tokens, placement = rest[:k], rest[k + prep[1] :], prep[0]
                     break
-        target, t_unknown = self.noun_phrase(target_tokens, allow_relation=not takes_destination)
-        unknown += t_unknown
         if dest_tokens is not None:
             dest, d_unknown = self.noun_phrase(dest_tokens, allow_relation=True)
             unknown += d_unknown
             if dest is not None:
                 destination = dest
-        return Intent(
-            text=text,
-            task=task,
-            verb=verb,
-            target=target,
-            destination=destination,
-            unknown_words=tuple(unknown),
-            placement=placement if destination is not None and not destination.user else None,
-        )
+        intents = []
+        for part in self._split_objects(target_tokens):
+            target, t_unknown = self.noun_phrase(part, allow_relation=not takes_destination)
+            intents.append(
+                Intent(
+                    text=text,
+                    task=task,
+                    verb=verb,
+                    target=target,
+                    destination=destination,
+                    unknown_words=tuple(unknown + t_unknown),
+                    placement=placement if destination is not None and not destination.user else None,
+                    negated=negated,
+                )
+            )
+            unknown = []  # each word is reported once
+        return intents
+
+    def _split_objects(self, tokens: list[str]) -> list[list[str]]:
+        """'the red cup and the blue cup' -> two noun phrases; a lone noun phrase stays whole."""
+        parts: list[list[str]] = [[]]
+        i = 0
+        while i < len(tokens):
+            joint = 1 if tokens[i] == "," else (m[1] if (m := _match(tokens, i, self.conjunctions)) else 0)
+            if joint and parts[-1]:
+                parts.append([])
+                i += joint
+                continue
+            parts[-1].append(tokens[i])
+            i += 1
+        return [p for p in parts if p] or [[]]
 
     def _is_filler(self, token: str) -> bool:
         return token in self.lex.fillers or token == ","
@@ -166,7 +198,7 @@ class _Parser:
             return None, []
         if allow_relation:
             for k in range(1, len(tokens)):
-                prep = _match(tokens, k, self.lex.prepositions)
+                prep = _match(tokens, k, self.spatial)
                 if prep:
                     head, head_unknown = self.noun_phrase(tokens[:k], allow_relation=False)
                     other, other_unknown = self.noun_phrase(tokens[k + prep[1] :], allow_relation=True)
@@ -200,6 +232,8 @@ class _Parser:
             elif tok in self.lex.indefinite and not nouns and definite is None:
                 definite = False
             elif noun:
+                if tok in self.lex.indefinite_nouns and definite is None:
+                    definite = False  # "something", "anything": any fitting object will do
                 nouns.append((noun[0], " ".join(tokens[j : j + noun[1]])))
                 j += noun[1]
                 continue
@@ -209,7 +243,7 @@ class _Parser:
                 sizes.append(self.lex.sizes[tok][0])
             elif tok in self.adjectives:
                 adjectives.append(tok)
-            elif tok in self.lex.fillers:
+            elif tok in self.lex.fillers or (tok == "to" and nouns):  # "something to drink"
                 pass
             else:
                 unknown.append(tok)
@@ -218,7 +252,8 @@ class _Parser:
             return None, []
         if nouns:
             noun, noun_word = nouns[-1]
-            adjectives.extend(word for _, word in nouns[:-1])
+            generic = self.lex.generic_nouns
+            adjectives.extend(word for canonical, word in nouns[:-1] if canonical != "object" and word not in generic)
         elif unknown:
             noun = noun_word = unknown[-1]
         else:
@@ -245,7 +280,8 @@ def parse(text: str, rules: RuleBase, vocabulary: Vocabulary | None = None) -> P
         raise InstructionError(f"the instruction is {len(text)} characters long; the limit is {_MAX_INSTRUCTION_CHARS}")
     parser = _Parser(rules, vocabulary)
     tokens = tokenize(text)
-    steps = [parser.step(seg) for seg in parser.split_steps(tokens)] or [Intent(text, None, None, None, None)]
+    steps = [intent for seg in parser.split_steps(tokens) for intent in parser.step(seg)]
+    steps = steps or [Intent(text, None, None, None, None)]
     unknown = tuple(w for s in steps for w in s.unknown_words)
     confidence = (1.0 - rules.thresholds.unknown_word_penalty) ** len(unknown)
     if any(s.task is None for s in steps):

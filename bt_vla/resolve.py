@@ -94,6 +94,14 @@ class Resolver:
             return None
         task = intent.task
         verb = intent.verb or task.replace("_", " ")
+        if intent.negated:
+            what = f" {intent.target.describe()}" if intent.target is not None else ""
+            self._ask(
+                res,
+                f"You asked me not to {verb}{what}, so I won't. What should I do instead?",
+                f"'{intent.text}' is negated: a negated instruction is never acted on",
+            )
+            return None
         destination_ref = intent.destination
         # "bring the cup to the tray" is a place; "put the cup to me" is a bring
         if task == "bring" and destination_ref is not None and not destination_ref.user:
@@ -169,7 +177,7 @@ class Resolver:
             self._ask(res, "I can't do that to you. Which object do you mean?", "the target refers to the user")
             return None
         pool = {k: v for k, v in objects.items() if k != exclude}
-        grounding = self.grounder.ground(ref, scene, pool)
+        grounding = self.grounder.ground(ref, scene, pool, prefer_movable=role == "target")
         res.groundings.append(grounding)
         if grounding.status == "none":
             wanted = Reference(**{**ref.__dict__, "definite": False}).describe()

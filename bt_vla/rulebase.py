@@ -39,6 +39,8 @@ class Lexicon:
     user_words: frozenset[str]
     pronouns: dict[tuple[str, ...], str]
     conjunctions: tuple[tuple[str, ...], ...]
+    negations: tuple[tuple[str, ...], ...] = ()
+    indefinite_nouns: frozenset[str] = frozenset()
 
     @property
     def generic_nouns(self) -> frozenset[str]:
@@ -50,7 +52,7 @@ class Lexicon:
         for table in (self.verbs, self.nouns, self.prepositions, self.pronouns):
             for phrase in table:
                 words.update(phrase)
-        for phrase in self.conjunctions:
+        for phrase in (*self.conjunctions, *self.negations):
             words.update(phrase)
         words.update(self.colors, self.sizes, self.particles, self.definite, self.indefinite)
         words.update(self.fillers, self.user_words)
@@ -258,6 +260,10 @@ def _lexicon(d: dict) -> Lexicon:
         user_words=frozenset(_phrases(d, "user_words")),
         pronouns=pronouns,
         conjunctions=tuple(sorted((_words(c) for c in _phrases(d, "conjunctions")), key=len, reverse=True)),
+        negations=tuple(_words(n) for n in _phrases(d, "negations")),
+        indefinite_nouns=frozenset(_phrases(articles, "indefinite_nouns"))
+        if "indefinite_nouns" in articles
+        else frozenset(),
     )
 
 

@@ -65,9 +65,28 @@ class World:
         if object_id not in self.moved:
             self.moved.append(object_id)
 
-    def detach(self) -> str | None:
+    def detach(self, settle: bool = True) -> str | None:
+        """Let go of the held object; with ``settle`` it comes to rest on whatever is below it."""
         held, self.held = self.held, None
-        return held.object_id if held else None
+        if held is None:
+            return None
+        if settle:
+            self.settle(held.object_id)
+        return held.object_id
+
+    def settle(self, object_id: str) -> None:
+        """Drop an object straight down onto the highest surface under its centre (if there is one)."""
+        obj = self.objects[object_id]
+        x, y = obj.position[0], obj.position[1]
+        support: float | None = None
+        for other in self.objects.values():
+            if other.id == object_id:
+                continue
+            under = abs(x - other.position[0]) <= other.size[0] / 2 and abs(y - other.position[1]) <= other.size[1] / 2
+            if under and other.top <= obj.bottom + 1e-6 and (support is None or other.top > support):
+                support = other.top
+        if support is not None:
+            self.objects[object_id] = obj.moved_to((x, y, support + obj.size[2] / 2))
 
     def held_object(self) -> SceneObject | None:
         return self.objects[self.held.object_id] if self.held else None

@@ -23,6 +23,7 @@ root:
                       name: check_pick
                       memory: true
                       children:
+                        - hand_free: {object: target}
                         - graspable: {object: target}
                         - payload_ok: {object: target}
                         - gripper_fits: {object: target}
@@ -44,7 +45,7 @@ root:
                         memory: true
                         children:
                           - move_to: {pose: handover, object: target}
-                          - release: {}
+                          - hand_over: {}
                           - retreat: {pose: retreat}
       - safety:
           child:

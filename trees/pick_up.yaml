@@ -13,25 +13,35 @@ root:
           children:
             - ground: {ref: $target, as: target}
             - confidence: {}
-            # prove it is safe and feasible before anything moves
-            - graspable: {object: target}
-            - payload_ok: {object: target}
-            - gripper_fits: {object: target}
-            - reachable: {object: target, for: grasp}
-            - safety:
-                child:
-                  timeout:
-                    seconds: 30
-                    child:
-                      sequence:
-                        name: grasp_motion
-                        memory: true
-                        children:
-                          - open_gripper: {}
-                          - move_to: {pose: pre_grasp, object: target}
-                          - move_to: {pose: grasp, object: target}
-                          - close_gripper: {object: target}
-                          - lift: {object: target}
+            - fallback:
+                name: held_or_pick
+                memory: true
+                children:
+                  - holding: {object: target}     # already in the hand: nothing to do
+                  - sequence:
+                      name: pick
+                      memory: true
+                      children:
+                        # prove it is safe and feasible before anything moves
+                        - hand_free: {object: target}
+                        - graspable: {object: target}
+                        - payload_ok: {object: target}
+                        - gripper_fits: {object: target}
+                        - reachable: {object: target, for: grasp}
+                        - safety:
+                            child:
+                              timeout:
+                                seconds: 30
+                                child:
+                                  sequence:
+                                    name: grasp_motion
+                                    memory: true
+                                    children:
+                                      - open_gripper: {}
+                                      - move_to: {pose: pre_grasp, object: target}
+                                      - move_to: {pose: grasp, object: target}
+                                      - close_gripper: {object: target}
+                                      - lift: {object: target}
       # fail-safe: stop and hold still
       - safety:
           child:

@@ -27,6 +27,7 @@ root:
                       name: check_pick
                       memory: true
                       children:
+                        - hand_free: {object: target}
                         - graspable: {object: target}
                         - payload_ok: {object: target}
                         - gripper_fits: {object: target}

@@ -129,13 +129,15 @@ class Place(MoveTo):
     pose_name = "place"
 
 
-@register("open_gripper", "action", {}, moves=True, doc="Open the gripper fully.")
+@register("open_gripper", "action", {}, moves=True, doc="Open the gripper fully (dropping anything it holds).")
 class OpenGripper(Action):
     def prepare(self) -> None:
         self.gripper_path = self.gripper_steps(self.ctx.world.robot.config.gripper.max_opening_m)
 
     def finish(self) -> Status:
-        return self.succeed(f"gripper open ({self.ctx.world.gripper_opening:.3f} m)")
+        dropped = self.ctx.world.detach()
+        suffix = f"; dropped {dropped}" if dropped else ""
+        return self.succeed(f"gripper open ({self.ctx.world.gripper_opening:.3f} m){suffix}")
 
 
 @register(
@@ -171,6 +173,19 @@ class Release(Action):
     def finish(self) -> Status:
         released = self.ctx.world.detach()
         return self.succeed(f"released {released}" if released else "released (nothing was held)")
+
+
+@register("hand_over", "action", {}, moves=True, doc="Open the gripper at the hand-over pose: the person takes it.")
+class HandOver(Action):
+    def prepare(self) -> None:
+        self.gripper_path = self.gripper_steps(self.ctx.world.robot.config.gripper.max_opening_m)
+
+    def finish(self) -> Status:
+        given = self.ctx.world.detach(settle=False)  # it stays where the person took it
+        if given is None:
+            return self.fail("nothing to hand over: the gripper is empty")
+        self.ctx.reasons.append(f"handed {given} to the person at the hand-over point")
+        return self.succeed(f"handed over {given}")
 
 
 @register(

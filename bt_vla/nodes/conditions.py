@@ -70,6 +70,24 @@ class Holding(Leaf):
         return self.fail(f"not holding {wanted}")
 
 
+@register(
+    "hand_free",
+    "condition",
+    {"object": _OBJECT},
+    doc="Refuse to pick an object while the gripper holds another one.",
+)
+class HandFree(Leaf):
+    def step(self) -> Status:
+        held = self.ctx.world.held
+        wanted = self.ctx.bound(self.params.get("object", "target"))
+        if held is None or held.object_id == wanted:
+            self.ctx.check("hand_free", True, "the gripper is free")
+            return self.succeed("the gripper is free")
+        detail = f"the gripper already holds {held.object_id}; put it down before picking up {wanted}"
+        self.ctx.check("hand_free", False, detail)
+        return self.fail(detail)
+
+
 @register("graspable", "condition", {"object": _OBJECT}, doc="Refuse fixed objects (furniture, surfaces).")
 class Graspable(Leaf):
     def step(self) -> Status:
@@ -131,15 +149,19 @@ class PlacementClear(Leaf):
             detail = f"cannot put {obj.id} {placement} itself"
             ctx.check("clearance", False, detail)
             return self.fail(detail)
-        if placement == "in" and (obj.size[0] > dest.size[0] or obj.size[1] > dest.size[1]):
-            detail = f"{obj.id} ({obj.size[0]:.2f} x {obj.size[1]:.2f} m) does not fit in {dest.id}"
+        clearance = ctx.rules.safety.collision_clearance_m
+        if placement == "in" and any(obj.size[i] + clearance > dest.size[i] for i in (0, 1)):
+            detail = (
+                f"{obj.id} ({obj.size[0]:.3f} x {obj.size[1]:.3f} m) does not fit in {dest.id} "
+                f"({dest.size[0]:.3f} x {dest.size[1]:.3f} m) with {clearance * 100:.1f} cm clearance"
+            )
             ctx.check("clearance", False, detail)
             return self.fail(detail)
         goal = resting_centre(obj, dest, placement, ctx.rules.motion.place_clearance_m)
         size = np.array(obj.size)
-        clearance = ctx.rules.safety.collision_clearance_m
+        supports = {o.id for o in ctx.world.objects.values() if _supports(o, dest)}
         for other in ctx.world.objects.values():
-            if other.id in (obj.id, dest.id):
+            if other.id in (obj.id, dest.id) or other.id in supports:
                 continue
             gap = boxes_gap(goal, size, np.array(other.position), np.array(other.size))
             if gap < clearance:
@@ -153,6 +175,13 @@ class PlacementClear(Leaf):
         detail = f"{obj.id} fits {placement} {dest.id} at [{', '.join(f'{v:.3f}' for v in goal)}]"
         ctx.check("clearance", True, detail)
         return self.succeed(detail)
+
+
+def _supports(lower, upper) -> bool:
+    """Does ``lower`` carry ``upper`` (upper's bottom on lower's top, footprints overlapping)?"""
+    if lower.id == upper.id or abs(upper.bottom - lower.top) > 0.01:
+        return False
+    return all(abs(upper.position[i] - lower.position[i]) <= (upper.size[i] + lower.size[i]) / 2 for i in (0, 1))
 
 
 @register(

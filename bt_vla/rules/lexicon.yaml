@@ -30,7 +30,7 @@ nouns:
   sponge: []
   knife: []
   anvil: []
-  object: [thing, item, something, one]
+  object: [thing, item, something, anything, one]
 
 # classes that are furniture, surfaces or receptacles: `fixed` defaults to true for them when a
 # scene object does not say
@@ -70,6 +70,11 @@ prepositions:
 articles:
   definite: [the, that, this, those, these, my, your]
   indefinite: [a, an, some, any, another]
+  # nouns that are indefinite by themselves: "pick up something" takes any fitting object
+  indefinite_nouns: [something, anything]
+
+# words before the verb that forbid the action: "don't pick up the cup" is never acted on
+negations: ["don't", dont, do not, never, not, "doesn't", "cannot", "can't", "no"]
 
 # words that carry no meaning for the task (politeness, fillers)
 # ("to" before the verb, as in "I want you to pick up ...", is dropped too)
