@@ -7,6 +7,7 @@ is kept for display. Models are cached per process: loading a URDF costs millise
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -80,6 +81,10 @@ class Robot:
         self.velocity_limit = self.model.velocityLimit.copy()
         self.joint_names = [self.model.names[i] for i in range(1, self.model.njoints)]
         self.q_home = self._home(config)
+        if not self.within_limits(self.q_home):
+            raise RobotConfigError(
+                f"{config.source}: home: {self.q_home.round(4).tolist()} is outside the joint limits"
+            )
         self.base = base if base is not None else pose_from_xyz_rpy(config.base)
         self.base_inv = self.base.inverse()
 
@@ -126,9 +131,15 @@ def reference_configurations(model: pin.Model) -> dict[str, np.ndarray]:
 
 @functools.lru_cache(maxsize=8)
 def _models(urdf: str, srdf: str, lock_joints: tuple[str, ...]) -> tuple[pin.Model, pin.Model]:
-    full = pin.buildModelFromUrdf(urdf)
+    try:
+        full = pin.buildModelFromUrdf(urdf)
+    except (RuntimeError, ValueError) as exc:
+        raise RobotConfigError(f"{urdf}: not a URDF Pinocchio can read: {exc}") from exc
     if srdf:
-        pin.loadReferenceConfigurations(full, srdf, False)
+        try:
+            pin.loadReferenceConfigurations(full, srdf, False)
+        except (RuntimeError, ValueError) as exc:
+            raise RobotConfigError(f"{srdf}: not an SRDF Pinocchio can read: {exc}") from exc
     ids = []
     for name in lock_joints:
         if not full.existJointName(name):
@@ -169,6 +180,23 @@ def load_robot_config(name_or_path: str | Path) -> RobotConfig:
         raise RobotConfigError(f"{where(model, 'srdf')}: model.srdf: {srdf} does not exist in example-robot-data")
     gripper = need(d, "gripper")
     home = d.get("home", "default")
+
+    def numbers(key: str, counts: tuple[int, ...], default: list[float]) -> tuple[float, ...]:
+        value = d.get(key, default)
+        ok = isinstance(value, list) and len(value) in counts
+        ok = ok and all(isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in value)
+        if not ok:
+            raise RobotConfigError(f"{where(d, key)}: {key}: must be {' or '.join(map(str, counts))} finite numbers")
+        return tuple(float(v) for v in value)
+
+    def positive(node: Any, key: str) -> float:
+        value = need(node, key)
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value) or value <= 0:
+            raise RobotConfigError(f"{where(node, key)}: {key}: must be a positive number, got {value!r}")
+        return float(value)
+
+    if not isinstance(home, str) and not (isinstance(home, list) and all(isinstance(v, int | float) for v in home)):
+        raise RobotConfigError(f"{where(d, 'home')}: home: must be an SRDF group_state name or a list of joint values")
     try:
         return RobotConfig(
             name=str(need(d, "name")),
@@ -178,14 +206,14 @@ def load_robot_config(name_or_path: str | Path) -> RobotConfig:
             end_effector=str(need(d, "end_effector")),
             gripper=GripperConfig(
                 joints=tuple(gripper.get("joints", [])),
-                max_opening_m=float(need(gripper, "max_opening_m")),
-                payload_kg=float(need(gripper, "payload_kg")),
+                max_opening_m=positive(gripper, "max_opening_m"),
+                payload_kg=positive(gripper, "payload_kg"),
             ),
             home=home if isinstance(home, str) else tuple(float(v) for v in home),
-            lock_joints=tuple(d.get("lock_joints", [])),
-            base=tuple(float(v) for v in d.get("base", [0.0, 0.0, 0.0])),
-            shoulder=tuple(float(v) for v in d.get("shoulder", [0.0, 0.0, 0.0])),  # type: ignore[arg-type]
-            reach_m=float(need(d, "reach_m")),
+            lock_joints=tuple(str(j) for j in d.get("lock_joints", []) or []),
+            base=numbers("base", (3, 6), [0.0, 0.0, 0.0]),
+            shoulder=numbers("shoulder", (3,), [0.0, 0.0, 0.0]),  # type: ignore[arg-type]
+            reach_m=positive(d, "reach_m"),
             source=str(path),
         )
     except (TypeError, ValueError) as exc:

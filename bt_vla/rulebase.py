@@ -160,7 +160,7 @@ def load_rules(override_dir: str | Path | None = None) -> RuleBase:
     return RuleBase(
         lexicon=_lexicon(raw["lexicon"]),
         tasks=_tasks(raw["tasks"]),
-        clarify_tree=_get(raw["tasks"], "clarify", dict)["tree"],
+        clarify_tree=_get(_get(raw["tasks"], "clarify", dict), "tree", str),
         thresholds=_thresholds(raw["thresholds"]),
         safety=_safety(raw["safety"]),
         motion=_motion(raw["motion"]),
@@ -232,13 +232,16 @@ def _lexicon(d: dict) -> Lexicon:
     for noun in _get(d, "nouns", dict):
         nouns.setdefault(_words(str(noun)), str(noun))
     colors: dict[str, str] = {}
-    for canonical, words in _get(d, "colors", dict).items():
-        for word in words or []:
-            colors[word.lower()] = str(canonical)
+    color_table = _get(d, "colors", dict)
+    for canonical in color_table:
+        for word in _phrases(color_table, canonical) if color_table[canonical] is not None else []:
+            colors[word] = str(canonical)
         colors.setdefault(str(canonical), str(canonical))
     sizes: dict[str, tuple[str, str]] = {}
     size_table = _get(d, "sizes", dict)
     for canonical, spec in size_table.items():
+        if not isinstance(spec, dict):
+            raise RulesError(f"{where(size_table, canonical)}: sizes.{canonical}: must be a mapping with words and end")
         end = _get(spec, "end", str)
         if end not in ("smallest", "largest"):
             raise RulesError(f"{where(spec, 'end')}: sizes.{canonical}.end: must be smallest or largest")
@@ -276,7 +279,12 @@ def _tasks(d: dict) -> dict[str, TaskRule]:
         if unknown:
             key = sorted(unknown)[0]
             raise RulesError(f"{where(spec, key)}: tasks.{name}.{key}: unknown key")
-        needs = tuple(spec.get("needs", ["target"]))
+        needs_raw = spec.get("needs", ["target"])
+        if not isinstance(needs_raw, list):
+            raise RulesError(
+                f"{where(spec, 'needs')}: tasks.{name}.needs: must be a list such as [target, destination]"
+            )
+        needs = tuple(needs_raw)
         for need in needs:
             if need not in ("target", "destination"):
                 raise RulesError(f"{where(spec, 'needs')}: tasks.{name}.needs: {need!r} is not target/destination")
@@ -293,57 +301,73 @@ def _tasks(d: dict) -> dict[str, TaskRule]:
     return tasks
 
 
+def _num(
+    node: Any, key: str, lo: float | None = None, hi: float | None = None, *, above: bool = False, integer: bool = False
+) -> float:
+    """A number in [lo, hi] (or (lo, hi] with ``above``), refused with file:line otherwise."""
+    value = _get(node, key, int if integer else float)
+    if (lo is not None and (value <= lo if above else value < lo)) or (hi is not None and value > hi):
+        low = "" if lo is None else f"{'>' if above else '>='} {lo:g}"
+        high = "" if hi is None else f"<= {hi:g}"
+        raise RulesError(f"{where(node, key)}: {key}: must be {' and '.join(x for x in (low, high) if x)}, got {value}")
+    return value
+
+
 def _thresholds(d: dict) -> Thresholds:
     conf = _get(d, "confidence", dict)
-    high, medium, low = (_get(conf, k, float) for k in ("high", "medium", "low"))
-    if not 0.0 <= low <= medium <= high <= 1.0:
+    high, medium, low = (_num(conf, k, 0.0, 1.0) for k in ("high", "medium", "low"))
+    if not low <= medium <= high:
         raise RulesError(f"{where(conf)}: confidence: need 0 <= low <= medium <= high <= 1")
-    weights = _get(conf, "weights", dict)
+    weights_node = _get(conf, "weights", dict)
+    weights = {k: _num(weights_node, k, 0.0) for k in ("perception", "language", "grounding")}
+    if sum(weights.values()) <= 0:
+        raise RulesError(f"{where(weights_node)}: weights: at least one weight must be positive")
     lang = _get(d, "language", dict)
     grounding = _get(d, "grounding", dict)
+    noun_scores = _get(grounding, "noun_scores", dict)
     return Thresholds(
         high=high,
         medium=medium,
         low=low,
-        weights={k: _get(weights, k, float) for k in ("perception", "language", "grounding")},
-        unknown_word_penalty=_get(lang, "unknown_word_penalty", float),
-        ambiguity_ratio=_get(grounding, "ambiguity_ratio", float),
-        min_score=_get(grounding, "min_score", float),
-        noun_scores={
-            k: _get(_get(grounding, "noun_scores", dict), k, float) for k in ("class", "alias", "category", "generic")
-        },
+        weights=weights,
+        unknown_word_penalty=_num(lang, "unknown_word_penalty", 0.0, 1.0),
+        ambiguity_ratio=_num(grounding, "ambiguity_ratio", 0.0, 1.0, above=True),
+        min_score=_num(grounding, "min_score", 0.0, 1.0),
+        noun_scores={k: _num(noun_scores, k, 0.0, 1.0) for k in ("class", "alias", "category", "generic")},
     )
 
 
 def _vec3(node: dict, key: str) -> tuple[float, float, float]:
     value = _get(node, key, list, "3 numbers")
-    if len(value) != 3 or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
-        raise RulesError(f"{where(node, key)}: {key}: must be 3 numbers")
+    if len(value) != 3 or not all(
+        isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in value
+    ):
+        raise RulesError(f"{where(node, key)}: {key}: must be 3 finite numbers")
     return (float(value[0]), float(value[1]), float(value[2]))
 
 
 def _safety(d: dict) -> SafetyLimits:
     limits = _get(d, "limits", dict)
     workspace = _get(limits, "workspace", dict)
+    ws_min, ws_max = _vec3(workspace, "min"), _vec3(workspace, "max")
+    if not all(a < b for a, b in zip(ws_min, ws_max, strict=True)):
+        raise RulesError(f"{where(workspace)}: workspace: min must be below max on every axis")
     guards = tuple(_phrases(d, "guards"))
     for guard in guards:
         if guard not in GUARD_NAMES:
             raise RulesError(f"{where(d, 'guards')}: guards: unknown guard {guard!r} (known: {', '.join(GUARD_NAMES)})")
     timeouts_node = _get(d, "action_timeouts_s", dict)
-    timeouts = {str(k): _get(timeouts_node, k, float) for k in timeouts_node}
+    timeouts = {str(k): _num(timeouts_node, k, 0.0, above=True) for k in timeouts_node}
     if "default" not in timeouts:
         raise RulesError(f"{where(timeouts_node)}: action_timeouts_s: needs a 'default'")
-    scale = _get(limits, "velocity_scale", float)
-    if not 0 < scale <= 1:
-        raise RulesError(f"{where(limits, 'velocity_scale')}: velocity_scale: must be in (0, 1]")
     return SafetyLimits(
-        payload_kg=_get(limits, "payload_kg", float),
-        workspace_min=_vec3(workspace, "min"),
-        workspace_max=_vec3(workspace, "max"),
-        collision_clearance_m=_get(limits, "collision_clearance_m", float),
-        gripper_margin_m=_get(limits, "gripper_margin_m", float),
-        velocity_scale=scale,
-        unknown_weight_kg=_get(limits, "unknown_weight_kg", float),
+        payload_kg=_num(limits, "payload_kg", 0.0, above=True),
+        workspace_min=ws_min,
+        workspace_max=ws_max,
+        collision_clearance_m=_num(limits, "collision_clearance_m", 0.0),
+        gripper_margin_m=_num(limits, "gripper_margin_m", 0.0),
+        velocity_scale=_num(limits, "velocity_scale", 0.0, 1.0, above=True),
+        unknown_weight_kg=_num(limits, "unknown_weight_kg", 0.0),
         guards=guards,
         action_timeouts_s=timeouts,
     )
@@ -351,22 +375,19 @@ def _safety(d: dict) -> SafetyLimits:
 
 def _motion(d: dict) -> Motion:
     grasp, ik, execution = (_get(d, k, dict) for k in ("grasp", "ik", "execution"))
-    tick = _get(execution, "tick_s", float)
-    if tick <= 0:
-        raise RulesError(f"{where(execution, 'tick_s')}: tick_s: must be positive")
     return Motion(
-        approach_m=_get(grasp, "approach_m", float),
-        lift_m=_get(grasp, "lift_m", float),
-        finger_depth_m=_get(grasp, "finger_depth_m", float),
-        place_clearance_m=_get(grasp, "place_clearance_m", float),
-        handover_standoff_m=_get(grasp, "handover_standoff_m", float),
-        handover_max_reach_m=_get(grasp, "handover_max_reach_m", float),
-        ik_tolerance=_get(ik, "tolerance", float),
-        ik_max_iterations=_get(ik, "max_iterations", int),
-        ik_restarts=_get(ik, "restarts", int),
-        ik_time_budget_ms=_get(ik, "time_budget_ms", float),
-        ik_seed=_get(ik, "seed", int),
-        tick_s=tick,
-        max_ticks=_get(execution, "max_ticks", int),
-        gripper_speed_mps=_get(execution, "gripper_speed_mps", float),
+        approach_m=_num(grasp, "approach_m", 0.0, above=True),
+        lift_m=_num(grasp, "lift_m", 0.0, above=True),
+        finger_depth_m=_num(grasp, "finger_depth_m", 0.0),
+        place_clearance_m=_num(grasp, "place_clearance_m", 0.0),
+        handover_standoff_m=_num(grasp, "handover_standoff_m", 0.0),
+        handover_max_reach_m=_num(grasp, "handover_max_reach_m", 0.0, above=True),
+        ik_tolerance=_num(ik, "tolerance", 0.0, above=True),
+        ik_max_iterations=int(_num(ik, "max_iterations", 1, integer=True)),
+        ik_restarts=int(_num(ik, "restarts", 0, integer=True)),
+        ik_time_budget_ms=_num(ik, "time_budget_ms", 0.0),
+        ik_seed=int(_num(ik, "seed", 0, integer=True)),
+        tick_s=_num(execution, "tick_s", 0.0, above=True),
+        max_ticks=int(_num(execution, "max_ticks", 1, integer=True)),
+        gripper_speed_mps=_num(execution, "gripper_speed_mps", 0.0, above=True),
     )

@@ -230,9 +230,9 @@ def _object(v: _Validator, o: Any, where: str, fixed_classes: set[str]) -> Scene
     attributes = o.get("attributes", {}) or {}
     if not isinstance(attributes, Mapping):
         v.fail(f"{where}.attributes", "must be a mapping of name -> value")
-    for key, value in attributes.items():
-        if isinstance(value, float) and not math.isfinite(value):
-            v.fail(f"{where}.attributes.{key}", "must be finite")
+    bad = _bad_number(attributes, f"{where}.attributes")
+    if bad:
+        v.fail(bad, "must be a finite number")
     fixed = o.get("fixed")
     if fixed is None:
         fixed = cls.strip().lower() in fixed_classes
@@ -254,7 +254,29 @@ def _object(v: _Validator, o: Any, where: str, fixed_classes: set[str]) -> Scene
 
 
 def _finite(x: Any) -> bool:
-    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+    if not isinstance(x, int | float) or isinstance(x, bool):
+        return False
+    try:
+        return math.isfinite(float(x)) and abs(float(x)) < 1e9  # a kilometre-scale scene is a units bug
+    except OverflowError:
+        return False
+
+
+def _bad_number(value: Any, where: str) -> str | None:
+    """Path of the first NaN/inf (or absurd) number nested anywhere in a free-form value."""
+    if isinstance(value, Mapping):
+        for key, item in value.items():
+            found = _bad_number(item, f"{where}.{key}")
+            if found:
+                return found
+    elif isinstance(value, list | tuple):
+        for i, item in enumerate(value):
+            found = _bad_number(item, f"{where}[{i}]")
+            if found:
+                return found
+    elif isinstance(value, int | float) and not isinstance(value, bool) and not _finite(value):
+        return where
+    return None
 
 
 class _Validator:

@@ -9,6 +9,7 @@ missing required parameters, unresolvable ``$param`` references, subtree cycles,
 from __future__ import annotations
 
 import difflib
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -42,7 +43,7 @@ class TreeSpec:
     params: dict[str, dict[str, Any]]
     root: NodeDecl
     source: Path
-    subtrees: list[tuple[str, int]] = field(default_factory=list)
+    subtrees: list[tuple[str, int, tuple[str, ...]]] = field(default_factory=list)  # (tree, line, params given)
 
 
 def _suggest(word: str, options: list[str]) -> str:
@@ -55,7 +56,7 @@ class _Checker:
         self.path = path
         self.problems: list[str] = []
         self.params: dict[str, dict[str, Any]] = {}
-        self.subtrees: list[tuple[str, int]] = []
+        self.subtrees: list[tuple[str, int, tuple[str, ...]]] = []
 
     def err(self, line: int, message: str) -> None:
         self.problems.append(f"{self.path}:{line}: {message}")
@@ -150,6 +151,12 @@ class _Checker:
             for key in ("child", "children"):
                 if key in args:
                     self.err(args.line_of(key), f"'{ntype}' is a leaf and takes no {key}")
+        if ntype == "parallel":
+            moving = [c for c in children if any((sp := lookup(n.type)) and sp.moves for n in _leaves(c))]
+            if len(moving) > 1:
+                self.err(
+                    line, f"'parallel' would run {len(moving)} motions of the robot at once; run them in a sequence"
+                )
         values = {k: v for k, v in args.items() if k not in (structural, "name", "child", "children")}
         self.check_params(str(ntype), spec, values, args)
         name = args.get("name")
@@ -174,8 +181,11 @@ class _Checker:
             params = {}
         for key, value in params.items():
             self.check_ref(value, params.line_of(key) if isinstance(params, LineDict) else line)
-        self.subtrees.append((tree, line))
-        return NodeDecl(_SUBTREE, {"tree": tree, "params": dict(params)}, [], line, args.get("name"))
+        name = args.get("name")
+        if name is not None and not isinstance(name, str):
+            self.err(args.line_of("name"), "'name' must be a string")
+        self.subtrees.append((tree, line, tuple(str(k) for k in params)))
+        return NodeDecl(_SUBTREE, {"tree": tree, "params": dict(params)}, [], line, name)
 
     def check_params(self, ntype: str, spec: NodeSpec, values: dict[str, Any], args: LineDict) -> None:
         for key, value in values.items():
@@ -194,18 +204,12 @@ class _Checker:
     def check_value(self, ntype: str, key: str, param: Param, value: Any, line: int) -> None:
         if self.check_ref(value, line):
             return
-        kinds = {"str": (str,), "float": (int, float), "int": (int,), "bool": (bool,), "list": (list,)}
-        ok = isinstance(value, kinds.get(param.type, (object,))) and not (
-            param.type in ("float", "int") and isinstance(value, bool)
-        )
-        if not ok:
-            self.err(line, f"'{ntype}.{key}' must be a {param.type}, got {value!r}")
-        elif param.choices and value not in param.choices:
-            self.err(
-                line,
-                f"'{ntype}.{key}' must be one of {', '.join(param.choices)}, got {value!r}"
-                f"{_suggest(str(value), list(param.choices))}",
-            )
+        problem = value_problem(param, value)
+        if problem is not None:
+            self.err(line, f"'{ntype}.{key}' {problem}")
+        elif param.type == "list":
+            for item in value:
+                self.check_ref(item, line)
 
     def check_ref(self, value: Any, line: int) -> bool:
         if isinstance(value, str) and value.startswith("$"):
@@ -245,6 +249,33 @@ class _Checker:
             or not all((s := lookup(leaf.type)) is not None and s.kind == "safe_action" for leaf in leaves)
         ):
             self.err(last.line, message)
+
+
+def value_problem(param: Param, value: Any) -> str | None:
+    """Why ``value`` does not fit ``param`` (None when it does); shared by load and build."""
+    kinds = {"str": (str,), "float": (int, float), "int": (int,), "bool": (bool,), "list": (list,)}
+    numeric = param.type in ("float", "int")
+    if not isinstance(value, kinds.get(param.type, (object,))) or (numeric and isinstance(value, bool)):
+        return f"must be a {param.type}, got {value!r}"
+    if numeric and not math.isfinite(value):
+        return f"must be a finite number, got {value!r}"
+    if numeric and param.positive and value <= 0:
+        return f"must be positive, got {value!r}"
+    if param.type == "list":
+        if len(value) < param.min_items:
+            return f"needs at least {param.min_items} item(s), got {value!r}"
+        for item in value:
+            if isinstance(item, str) and item.startswith("$"):
+                continue
+            if param.choices and item not in param.choices:
+                return (
+                    f"items must be among {', '.join(param.choices)}, got {item!r}"
+                    f"{_suggest(str(item), list(param.choices))}"
+                )
+        return None
+    if param.choices and value not in param.choices:
+        return f"must be one of {', '.join(param.choices)}, got {value!r}{_suggest(str(value), list(param.choices))}"
+    return None
 
 
 def _leaves(node: NodeDecl):
@@ -291,7 +322,7 @@ class TreeLibrary:
         return self._specs[name]
 
     def _check_references(self, spec: TreeSpec, stack: list[str]) -> None:
-        for sub, line in spec.subtrees:
+        for sub, line, given in spec.subtrees:
             if sub in stack:
                 cycle = " -> ".join([*stack[stack.index(sub) :], sub])
                 raise TreeLoadError([f"{spec.source}:{line}: subtree cycle: {cycle}"])
@@ -302,6 +333,17 @@ class TreeLibrary:
                 )
             sub_spec = self._specs.get(sub) or load_tree_spec(self.path_of(sub))
             self._specs.setdefault(sub, sub_spec)
+            problems = [
+                f"{spec.source}:{line}: subtree '{sub}' has no parameter '{p}'{_suggest(p, list(sub_spec.params))}"
+                for p in given
+                if p not in sub_spec.params
+            ] + [
+                f"{spec.source}:{line}: subtree '{sub}' needs parameter '{p}'"
+                for p, decl in sub_spec.params.items()
+                if decl.get("required") and p not in given
+            ]
+            if problems:
+                raise TreeLoadError(problems)
             self._check_references(sub_spec, [*stack, sub])
 
     def check_all(self) -> dict[str, list[str]]:
@@ -332,6 +374,15 @@ class TreeLibrary:
             return values.get(v[1:]) if isinstance(v, str) and v.startswith("$") else v
 
         args = {k: resolve(v) for k, v in decl.args.items()}
+        spec_ = lookup(decl.type)
+        if spec_ is not None:
+            for key, raw in decl.args.items():
+                param = spec_.params.get(key)
+                if param is None or not (isinstance(raw, str) and raw.startswith("$")) or args[key] is None:
+                    continue
+                problem = value_problem(param, args[key])
+                if problem is not None:
+                    raise TreeLoadError([f"{spec.source}:{decl.line}: '{decl.type}.{key}' = {raw} {problem}"])
         if decl.type == _SUBTREE:
             sub = self.get(args["tree"])
             sub_values = {k: resolve(v) for k, v in decl.args["params"].items()}
@@ -344,7 +395,6 @@ class TreeLibrary:
         while unique in names:
             unique, n = f"{name}#{n}", n + 1
         names.add(unique)
-        spec_ = lookup(decl.type)
         assert spec_ is not None
         children = [self._build(spec, c, ctx, values, prefix, names) for c in decl.children]
         if spec_.kind == "composite":

@@ -77,7 +77,7 @@ def test_put_the_red_cup_on_the_tray_ends_on_the_tray(engine, kitchen):
     cup, tray = kitchen.get("red_cup"), kitchen.get("tray")
     x, y, z = r.final_positions["red_cup"]
     assert abs(x - tray.position[0]) < 1e-3 and abs(y - tray.position[1]) < 1e-3
-    assert z - cup.size[2] / 2 == pytest.approx(tray.top, abs=0.01)  # resting on the tray's top
+    assert z - cup.size[2] / 2 == pytest.approx(tray.top, abs=1e-6)  # resting on the tray's top
     actions = [p["action"] for p in r.plan]
     assert actions.index("close_gripper") < actions.index("release")
     assert actions[-1] == "retreat"
@@ -245,3 +245,61 @@ def test_timeout_in_a_tree_gives_failure_exit_5(tmp_path, kitchen):
     assert r.outcome == "failure" and r.exit_code == 5 and r.decision == "simple_action"
     assert any("timed out" in reason for reason in r.reasons)
     assert r.plan[-1]["action"] == "hold_position"
+
+
+def test_negated_instruction_is_never_acted_on(engine, kitchen):
+    for text in ("don't pick up the red cup", "do not grab the mug", "never bring me the blue bottle"):
+        r = engine.run(text, kitchen)
+        assert r.decision == "request_clarification" and r.plan == [], text
+        assert "not to" in r.question
+
+
+def test_something_means_any_movable_fitting_object(engine, kitchen):
+    r = engine.run("pick up something", kitchen)
+    assert r.decision == "simple_action" and r.targets == ["red_cup"]  # not the fixed table or tray
+    r = engine.run("pick up something to drink", kitchen)
+    assert r.targets == ["water_bottle"]  # its category is 'drink'
+
+
+def test_two_objects_in_one_clause_become_two_steps(engine, kitchen):
+    r = engine.run("pick up the red cup and the blue cup", kitchen)
+    # the hand is full after the first: the whole instruction is refused before anything moves
+    assert r.decision == "safety_error" and r.outcome == "not_run" and r.exit_code == 4
+    assert r.task == ["pick_up", "pick_up"] and r.plan == [] and r.final_positions == {}
+    assert any(c["check"] == "hand_free" and not c["passed"] for c in r.safety)
+    assert any("whole instruction is refused" in reason for reason in r.reasons)
+
+
+def test_picking_what_is_already_held_is_a_no_op(engine, kitchen):
+    r = engine.run("pick up the red cup and lift it", kitchen)
+    assert r.decision == "complex_task" and r.outcome == "success"
+    assert [p["action"] for p in r.plan].count("close_gripper") == 1
+
+
+def test_put_in_a_container_rests_inside_it(engine, kitchen):
+    r = engine.run("put the red cup into the tray", kitchen)
+    assert r.outcome == "success", r.reasons
+    cup, tray, table = kitchen.get("red_cup"), kitchen.get("tray"), kitchen.get("table")
+    x, y, z = r.final_positions["red_cup"]
+    assert (x, y) == pytest.approx(tray.position[:2], abs=1e-3)
+    assert z - cup.size[2] / 2 == pytest.approx(table.top, abs=1e-6)  # on the table, inside the tray's rim
+    r = engine.run("put the red cup in the blue cup", kitchen)
+    assert r.decision == "safety_error" and "does not fit in blue_cup" in r.safety[0]["detail"]
+
+
+def test_bring_hands_the_object_over(engine, kitchen):
+    r = engine.run("bring me the blue bottle", kitchen)
+    assert [p["action"] for p in r.plan][-2:] == ["hand_over", "retreat"]
+    assert any("handed water_bottle to the person" in reason for reason in r.reasons)
+
+
+def test_low_detection_confidence_question_names_the_detection(engine):
+    s = scene_from_dict(
+        {
+            "objects": [
+                {"id": "c", "class": "cup", "position": [0.45, 0, 0.05], "size": [0.07, 0.07, 0.1], "confidence": 0.05}
+            ]
+        }
+    )
+    r = engine.run("pick up the cup", s)
+    assert "detection confidence 0.05" in r.question

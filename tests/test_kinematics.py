@@ -70,3 +70,24 @@ def test_grasp_candidates_respect_gripper_opening(kitchen, rules):
 def test_unknown_robot_is_a_clear_error():
     with pytest.raises(RobotConfigError, match=r"robot .r2d2. not found .*bundled robots: panda"):
         load_robot_config("r2d2")
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (("reach_m: 0.855", "reach_m: .nan"), "reach_m: must be a positive number"),
+        (("shoulder: [0.0, 0.0, 0.333]", "shoulder: [0, 0]"), "shoulder: must be 3 finite numbers"),
+        (("home: default", "home: [9, 9, 9, 9, 9, 9, 9]"), "is outside the joint limits"),
+        (("max_opening_m: 0.08", "max_opening_m: -0.08"), "max_opening_m: must be a positive number"),
+        (("urdf: panda_description/urdf/panda.urdf", "urdf: panda_description/srdf/panda.srdf"), "not a URDF"),
+    ],
+)
+def test_bad_robot_configs_are_refused(tmp_path, edit, message):
+    from .conftest import ROOT
+
+    text = (ROOT / "robots" / "panda.yaml").read_text()
+    assert edit[0] in text
+    path = tmp_path / "bad_panda.yaml"
+    path.write_text(text.replace(edit[0], edit[1]))
+    with pytest.raises(RobotConfigError, match=message):
+        load_robot(str(path))

@@ -85,3 +85,26 @@ def test_multi_step_with_pronoun(rules):
 def test_empty_instruction_is_an_error(rules):
     with pytest.raises(InstructionError, match="empty"):
         parse("   ", rules)
+
+
+def test_negation_before_the_verb(rules):
+    _, step = one("please don't pick up the red cup", rules)
+    assert step.negated and step.task == "pick_up"
+
+
+def test_joined_objects_share_verb_and_destination(rules):
+    parsed = parse("put the red cup and the blue cup on the tray", rules)
+    assert [(s.task, s.target.colors, s.destination.noun) for s in parsed.steps] == [
+        ("place", ("red",), "tray"),
+        ("place", ("blue",), "tray"),
+    ]
+
+
+def test_words_in_any_script_are_reported_not_dropped(rules):
+    parsed = parse("pick up the réd cup 🙂", rules)
+    assert parsed.unknown_words == ("réd", "🙂")
+
+
+def test_something_is_indefinite(rules):
+    _, step = one("grab something", rules)
+    assert step.target.definite is False and step.target.noun == "object"

@@ -49,7 +49,7 @@ def test_override_dir_extends_and_overrides(tmp_path):
             "'music' is not target/destination",
         ),
         ("lexicon.yaml", "verbs: [oops\n", "lexicon.yaml:2: invalid YAML"),
-        ("motion.yaml", "execution:\n  tick_s: 0\n", "tick_s: must be positive"),
+        ("motion.yaml", "execution:\n  tick_s: 0\n", "tick_s: must be > 0"),
         ("extra.yaml", "a: 1\n", "extra.yaml: not a rule file"),
     ],
 )
@@ -63,3 +63,29 @@ def test_bad_override_is_refused_with_file_and_line(tmp_path, name, text, messag
 def test_override_dir_must_exist(tmp_path):
     with pytest.raises(RulesError, match="must be a folder"):
         load_rules(tmp_path / "missing")
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "message"),
+    [
+        ("thresholds.yaml", "language:\n  unknown_word_penalty: 5\n", "unknown_word_penalty: must be >= 0 and <= 1"),
+        (
+            "thresholds.yaml",
+            "confidence:\n  weights: {perception: 0, language: 0, grounding: 0}\n",
+            "at least one weight",
+        ),
+        ("safety.yaml", "limits:\n  payload_kg: -1\n", "safety.yaml:2: payload_kg: must be > 0, got -1"),
+        ("safety.yaml", "limits:\n  workspace: {min: [1, 1, 1], max: [0, 0, 0]}\n", "min must be below max"),
+        ("motion.yaml", "grasp:\n  approach_m: -0.1\n", "approach_m: must be > 0"),
+        ("motion.yaml", "ik:\n  restarts: -5\n", "restarts: must be >= 0"),
+        ("lexicon.yaml", "colors: {red: [5]}\n", "red: every entry must be a non-empty string"),
+        ("lexicon.yaml", "sizes: {small: null}\n", "lexicon.yaml:1: sizes.small: must be a mapping"),
+        ("tasks.yaml", "tasks: {pick_up: {tree: pick_up, needs: null}}\n", "needs: must be a list"),
+        ("tasks.yaml", "clarify: {tree: 5}\n", "tasks.yaml:1: tree: must be str"),
+    ],
+)
+def test_out_of_range_rules_are_refused(tmp_path, name, text, message):
+    (tmp_path / name).write_text(text)
+    with pytest.raises(RulesError) as err:
+        load_rules(tmp_path)
+    assert message in str(err.value)

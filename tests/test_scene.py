@@ -114,3 +114,10 @@ def test_missing_and_malformed_files(tmp_path):
     bad.write_text("objects: [unclosed")
     with pytest.raises(SceneError, match=r"bad\.yaml: not valid YAML"):
         load_scene(bad)
+
+
+def test_nested_nan_and_absurd_numbers_are_refused():
+    with pytest.raises(SceneError, match=r"objects\[0\]\.attributes\.temps\[1\]: must be a finite number"):
+        scene_from_dict({"objects": [_obj(attributes={"temps": [1.0, float("nan")]})]})
+    with pytest.raises(SceneError, match=r"objects\[0\]\.position: must be 3 finite numbers"):
+        scene_from_dict({"objects": [_obj(position=[10**400, 0, 0])]})

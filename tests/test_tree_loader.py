@@ -155,3 +155,52 @@ def test_build_gives_py_trees_with_paths_and_stated_memory():
     assert len(paths) == len(set(paths))
     with pytest.raises(TreeLoadError, match="needs parameter"):
         library.build("place", None, {"target": "a"})
+
+
+@pytest.mark.parametrize(
+    ("body", "message"),
+    [
+        ("- safety:\n    guards: []\n    child: {open_gripper: {}}\n", "'safety.guards' needs at least 1 item(s)"),
+        ("- safety:\n    guards: [estp]\n    child: {open_gripper: {}}\n", "got 'estp' (did you mean 'estop'?)"),
+        ("- safety:\n    guards: [$nothing]\n    child: {open_gripper: {}}\n", "'$nothing' does not name a parameter"),
+        (
+            "- safety:\n    child:\n      timeout: {seconds: -1, child: {open_gripper: {}}}\n",
+            "'timeout.seconds' must be positive, got -1",
+        ),
+        (
+            "- safety:\n    child:\n      timeout: {seconds: .nan, child: {open_gripper: {}}}\n",
+            "'timeout.seconds' must be a finite number",
+        ),
+        (
+            "- safety:\n    child:\n      parallel:\n        policy: success_on_all\n        children:\n"
+            "          - open_gripper: {}\n          - move_to: {pose: grasp}\n",
+            "'parallel' would run 2 motions of the robot at once",
+        ),
+        ("- sequence: {memory: true, name: 7, children: [confidence: {}]}\n", "'name' must be a string"),
+        ("- subtree: {tree: clarify, name: 7, params: {question: hi}}\n", "'name' must be a string"),
+    ],
+)
+def test_more_faults_refused_before_any_tick(tmp_path, body, message):
+    (tmp_path / "clarify.yaml").write_text((TREES / "clarify.yaml").read_text())
+    path = write(tmp_path, "t", tree("t", body))
+    assert any(message in p for p in problems(path)), problems(path)
+
+
+def test_subtree_parameters_are_checked_against_the_called_tree(tmp_path):
+    (tmp_path / "clarify.yaml").write_text((TREES / "clarify.yaml").read_text())
+    path = write(tmp_path, "t", tree("t", "- subtree: {tree: clarify, params: {questoin: hi}}\n"))
+    msgs = problems(path)
+    assert f"{path}:9: subtree 'clarify' has no parameter 'questoin' (did you mean 'question'?)" in msgs
+    assert f"{path}:9: subtree 'clarify' needs parameter 'question'" in msgs
+
+
+def test_a_param_reference_of_the_wrong_type_is_refused_at_build(tmp_path):
+    path = write(
+        tmp_path,
+        "t",
+        tree("t", "- safety:\n    child:\n      timeout: {seconds: $target, child: {open_gripper: {}}}\n"),
+    )
+    library = TreeLibrary(path.parent)
+    with pytest.raises(TreeLoadError) as err:
+        library.build("t", None, {"target": "red_cup"})
+    assert err.value.problems == [f"{path}:11: 'timeout.seconds' = $target must be a float, got 'red_cup'"]

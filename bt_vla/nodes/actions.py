@@ -193,7 +193,7 @@ class HandOver(Action):
     "safe_action",
     {
         "pose": Param("str", doc="a planned pose to back off to; default: straight up by the approach distance"),
-        "distance": Param("float", doc="metres to back off straight up when no pose is given"),
+        "distance": Param("float", positive=True, doc="metres to back off straight up when no pose is given"),
     },
     moves=True,
     doc="Back the hand away (to a planned pose, or straight up). Also a fail-safe action.",

@@ -12,12 +12,20 @@ from py_trees.common import Status
 from bt_vla.context import RunContext
 from bt_vla.nodes.registry import Param, lookup, register
 from bt_vla.planning import in_workspace
+from bt_vla.rulebase import GUARD_NAMES
 
 
 @register(
     "safety",
     "decorator",
-    {"guards": Param("list", doc="guards to check; default: the rule base's `guards` (estop, workspace, payload)")},
+    {
+        "guards": Param(
+            "list",
+            choices=GUARD_NAMES,
+            min_items=1,
+            doc="guards to check; default: the rule base's `guards` (estop, workspace, payload)",
+        )
+    },
     doc="Check guards before the child starts and on every tick while it runs; on a violation halt the "
     "child in the same tick and fail with the rule that fired.",
 )
@@ -77,7 +85,11 @@ class Safety(py_trees.decorators.Decorator):
 @register(
     "timeout",
     "decorator",
-    {"seconds": Param("float", doc="limit in simulated seconds; default: the rule base's timeout for the child")},
+    {
+        "seconds": Param(
+            "float", positive=True, doc="limit in simulated seconds; default: the rule base's timeout for the child"
+        )
+    },
     doc="Fail (and halt the child) when the child runs longer than the limit on the run's clock.",
 )
 class Timeout(py_trees.decorators.Decorator):

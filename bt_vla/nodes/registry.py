@@ -20,7 +20,9 @@ class Param:
     required: bool = False
     default: Any = None
     doc: str = ""
-    choices: tuple[str, ...] = ()
+    choices: tuple[str, ...] = ()  # allowed values (for a list: allowed items)
+    positive: bool = False  # numbers: must be > 0
+    min_items: int = 0  # lists: at least this many items
 
 
 @dataclass(frozen=True)
