@@ -86,12 +86,12 @@ class Engine:
             )
 
         if run.question is not None:
-            root = self.library.build(self.rules.clarify_tree, ctx, {"question": run.question})
+            root = self.library.instance(self.rules.clarify_tree, ctx, {"question": run.question})
             run.statuses.append(run_tree(root, ctx, run.trace))
         else:
             for step in resolution.steps:
                 run.tasks.append(step.task)
-                root = self.library.build(step.tree, ctx, step.params)
+                root = self.library.instance(step.tree, ctx, step.params)
                 status = run_tree(root, ctx, run.trace)
                 run.statuses.append(status)
                 if status != Status.SUCCESS:

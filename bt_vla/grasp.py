@@ -15,14 +15,14 @@ import pinocchio as pin
 from bt_vla.rulebase import Motion
 from bt_vla.scene import SceneObject
 
-_DOWN = np.array([0.0, 0.0, -1.0])
-
 
 def top_down_rotation(closing_axis: np.ndarray) -> np.ndarray:
-    """Rotation whose z axis points down and whose y axis (finger closing direction) is ``closing_axis``."""
-    y = closing_axis / np.linalg.norm(closing_axis)
-    x = np.cross(y, _DOWN)
-    return np.column_stack([x, y, _DOWN])
+    """Rotation whose z axis points down and whose y axis (finger closing direction) is the horizontal
+    ``closing_axis``. Then x = y × (0, 0, -1) = (-y_y, y_x, 0), written out because np.cross is slow."""
+    ax, ay = float(closing_axis[0]), float(closing_axis[1])
+    norm = (ax * ax + ay * ay) ** 0.5
+    yx, yy = ax / norm, ay / norm
+    return np.array([[-yy, yx, 0.0], [yx, yy, 0.0], [0.0, 0.0, -1.0]])
 
 
 @dataclass(frozen=True)

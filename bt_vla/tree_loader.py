@@ -306,6 +306,7 @@ class TreeLibrary:
     def __init__(self, directory: str | Path | None = None):
         self.directory = Path(directory) if directory is not None else trees_dir()
         self._specs: dict[str, TreeSpec] = {}
+        self._instances: dict[tuple, py_trees.behaviour.Behaviour] = {}
 
     def path_of(self, name: str) -> Path:
         return self.directory / f"{name}.yaml"
@@ -365,6 +366,25 @@ class TreeLibrary:
         values = {p: params.get(p, d.get("default")) for p, d in spec.params.items()}
         root = self._build(spec, spec.root, ctx, values, prefix=name, names=set())
         root.name = name if spec.root.name is None else spec.root.name
+        return root
+
+    def instance(self, name: str, ctx: Any, params: dict[str, Any]) -> py_trees.behaviour.Behaviour:
+        """Like ``build``, but reuses a tree built earlier for the same parameters: it is reset (every
+        node INVALID, no feedback) and re-bound to ``ctx``, which saves the construction cost per decision.
+        Not for concurrent runs: one library serves one run at a time."""
+        key = (name, tuple(sorted((k, repr(v)) for k, v in params.items())))
+        root = self._instances.pop(key, None)
+        if root is None:
+            root = self.build(name, ctx, params)
+        else:
+            root.stop(py_trees.common.Status.INVALID)
+            for node in root.iterate():
+                node.feedback_message = ""
+                if hasattr(node, "ctx"):
+                    node.ctx = ctx
+        self._instances[key] = root  # most recently used last
+        while len(self._instances) > 64:
+            self._instances.pop(next(iter(self._instances)))
         return root
 
     def _build(

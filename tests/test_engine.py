@@ -303,3 +303,34 @@ def test_low_detection_confidence_question_names_the_detection(engine):
     )
     r = engine.run("pick up the cup", s)
     assert "detection confidence 0.05" in r.question
+
+
+def test_reused_trees_carry_nothing_between_runs(kitchen):
+    fresh = _strip_timings(Engine().run("put the red cup on the tray", kitchen))
+    engine = Engine()
+    estop = scene_from_dict(
+        {
+            "estop": True,
+            "objects": [
+                {
+                    "id": "red_cup",
+                    "class": "cup",
+                    "color": "red",
+                    "position": [0.45, 0.1, 0.05],
+                    "size": [0.07, 0.07, 0.1],
+                    "confidence": 0.95,
+                },
+                {
+                    "id": "tray",
+                    "class": "tray",
+                    "position": [0.6, -0.35, 0.01],
+                    "size": [0.3, 0.22, 0.02],
+                    "confidence": 0.97,
+                    "fixed": True,
+                },
+            ],
+        }
+    )
+    assert engine.run("put the red cup on the tray", estop).decision == "safety_error"
+    engine.run("pick up the red cup, then pick up the blue cup", kitchen)
+    assert _strip_timings(engine.run("put the red cup on the tray", kitchen)) == fresh
