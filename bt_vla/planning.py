@@ -102,40 +102,51 @@ def plan_grasp(ctx: RunContext, obj: SceneObject) -> tuple[GraspCandidate | None
     return None, None, group_failures(failures)
 
 
-def plan_place(ctx: RunContext, obj: SceneObject, goal: np.ndarray) -> ChainResult:
-    """Hand poses that set the (held or planned) object down with its centre at ``goal``."""
+def _carried_from(ctx: RunContext, obj: SceneObject) -> tuple[pin.SE3, np.ndarray] | None:
+    """The hand pose that holds ``obj`` (now, or as planned by the grasp) and the joints to seed from."""
     if ctx.world.held is not None and ctx.world.held.object_id == obj.id:
-        hand, centre, seed = ctx.world.robot.ee_pose(ctx.world.q), np.array(obj.position), ctx.world.q
-    else:
-        planned = ctx.grasps.get(obj.id)
-        if planned is None or "lift" not in ctx.poses:
-            return ChainResult(False, {}, f"{obj.id} is neither held nor has a feasible grasp plan", 0.0)
-        hand, centre, seed = planned[1].grasp, np.array(obj.position), ctx.poses["lift"].q
-    poses = place_poses(hand, centre, goal, ctx.rules.motion)
-    chain = solve_chain(ctx, list(poses.items()), seed, obj.id)
-    if chain.ok:
-        ctx.poses.update(chain.solutions)
-    return chain
+        return ctx.world.robot.ee_pose(ctx.world.q), ctx.world.q
+    planned = ctx.grasps.get(obj.id)
+    if planned is None or "lift" not in ctx.poses:
+        return None
+    return planned[1].grasp, ctx.poses["lift"].q
 
 
-def plan_handover(ctx: RunContext, obj: SceneObject, user: np.ndarray) -> ChainResult:
-    """Hand poses that offer the object to the person at ``user`` and then back away."""
-    robot = ctx.world.robot
-    point = handover_point(robot.shoulder_in_scene(), user, ctx.rules.motion)
-    if ctx.world.held is not None and ctx.world.held.object_id == obj.id:
-        rotation, seed = robot.ee_pose(ctx.world.q).rotation, ctx.world.q
-    else:
-        planned = ctx.grasps.get(obj.id)
-        if planned is None or "lift" not in ctx.poses:
-            return ChainResult(False, {}, f"{obj.id} is neither held nor has a feasible grasp plan", 0.0)
-        rotation, seed = planned[1].grasp.rotation, ctx.poses["lift"].q
-    back = robot.shoulder_in_scene() - point
-    back = back / (np.linalg.norm(back) or 1.0) * ctx.rules.motion.approach_m
-    poses = [("handover", pin.SE3(rotation, point)), ("retreat", pin.SE3(rotation, point + back))]
+def _solve_and_keep(
+    ctx: RunContext, poses: list[tuple[str, pin.SE3]], seed: np.ndarray, obj: SceneObject
+) -> ChainResult:
     chain = solve_chain(ctx, poses, seed, obj.id)
     if chain.ok:
         ctx.poses.update(chain.solutions)
     return chain
+
+
+def _not_carried(obj: SceneObject) -> ChainResult:
+    return ChainResult(False, {}, f"{obj.id} is neither held nor has a feasible grasp plan", 0.0)
+
+
+def plan_place(ctx: RunContext, obj: SceneObject, goal: np.ndarray) -> ChainResult:
+    """Hand poses that set the (held or planned) object down with its centre at ``goal``."""
+    carried = _carried_from(ctx, obj)
+    if carried is None:
+        return _not_carried(obj)
+    hand, seed = carried
+    poses = place_poses(hand, np.array(obj.position), goal, ctx.rules.motion)
+    return _solve_and_keep(ctx, list(poses.items()), seed, obj)
+
+
+def plan_handover(ctx: RunContext, obj: SceneObject, user: np.ndarray) -> ChainResult:
+    """Hand poses that offer the object to the person at ``user`` and then back away."""
+    carried = _carried_from(ctx, obj)
+    if carried is None:
+        return _not_carried(obj)
+    hand, seed = carried
+    shoulder = ctx.world.robot.shoulder_in_scene()
+    point = handover_point(shoulder, user, ctx.rules.motion)
+    back = shoulder - point
+    back = back / (np.linalg.norm(back) or 1.0) * ctx.rules.motion.approach_m
+    poses = [("handover", pin.SE3(hand.rotation, point)), ("retreat", pin.SE3(hand.rotation, point + back))]
+    return _solve_and_keep(ctx, poses, seed, obj)
 
 
 def boxes_gap(centre_a: np.ndarray, size_a: np.ndarray, centre_b: np.ndarray, size_b: np.ndarray) -> float:

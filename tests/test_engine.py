@@ -15,6 +15,12 @@ def scene(engine, name):
     return engine.load_scene(SCENES / f"{name}.yaml")
 
 
+def cup_scene(*others, estop=False, **cup):
+    """A scene with one cup in easy reach (fields overridable) and any further objects."""
+    obj = {"id": "c", "class": "cup", "position": [0.45, 0, 0.05], "size": [0.07, 0.07, 0.1], "confidence": 0.95}
+    return scene_from_dict({"estop": estop, "objects": [{**obj, **cup}, *others]})
+
+
 def test_pick_up_the_red_cup_acts_with_a_plan_that_reaches_it(engine, kitchen):
     r = engine.run("pick up the red cup", kitchen)
     assert (r.decision, r.task, r.targets, r.outcome, r.exit_code) == (
@@ -120,20 +126,7 @@ def test_missing_destination_asks_where(engine, kitchen):
 
 
 def test_estop_in_scene_refuses(engine):
-    s = scene_from_dict(
-        {
-            "estop": True,
-            "objects": [
-                {
-                    "id": "c",
-                    "class": "cup",
-                    "position": [0.45, 0, 0.05],
-                    "size": [0.07, 0.07, 0.1],
-                    "confidence": 0.95,
-                }
-            ],
-        }
-    )
+    s = cup_scene(estop=True)
     r = engine.run("pick up the cup", s)
     assert r.decision == "safety_error" and any(c["check"] == "estop" and not c["passed"] for c in r.safety)
 
@@ -141,19 +134,7 @@ def test_estop_in_scene_refuses(engine):
 def test_fixed_and_oversized_objects_refuse(engine, kitchen):
     r = engine.run("pick up the table", kitchen)
     assert r.decision == "safety_error" and r.safety[-1]["check"] == "graspable"
-    s = scene_from_dict(
-        {
-            "objects": [
-                {
-                    "id": "box",
-                    "class": "box",
-                    "position": [0.45, 0, 0.05],
-                    "size": [0.2, 0.15, 0.1],
-                    "confidence": 0.95,
-                }
-            ]
-        }
-    )
+    s = cup_scene(id="box", **{"class": "box"}, size=[0.2, 0.15, 0.1])
     r = engine.run("pick up the box", s)
     assert r.decision == "safety_error" and r.safety[-1]["check"] == "gripper_fits"
 
@@ -195,19 +176,7 @@ def test_crowded_destination_refuses_for_clearance(engine):
 
 @pytest.mark.parametrize(("perception", "expected"), [(0.2, "act_with_confirmation"), (0.05, "ask")])
 def test_confidence_thresholds(engine, perception, expected):
-    s = scene_from_dict(
-        {
-            "objects": [
-                {
-                    "id": "c",
-                    "class": "cup",
-                    "position": [0.45, 0, 0.05],
-                    "size": [0.07, 0.07, 0.1],
-                    "confidence": perception,
-                }
-            ]
-        }
-    )
+    s = cup_scene(confidence=perception)
     r = engine.run("pick up the cup", s)
     t = engine.rules.thresholds
     if expected == "ask":
@@ -294,13 +263,7 @@ def test_bring_hands_the_object_over(engine, kitchen):
 
 
 def test_low_detection_confidence_question_names_the_detection(engine):
-    s = scene_from_dict(
-        {
-            "objects": [
-                {"id": "c", "class": "cup", "position": [0.45, 0, 0.05], "size": [0.07, 0.07, 0.1], "confidence": 0.05}
-            ]
-        }
-    )
+    s = cup_scene(confidence=0.05)
     r = engine.run("pick up the cup", s)
     assert "detection confidence 0.05" in r.question
 
@@ -308,29 +271,15 @@ def test_low_detection_confidence_question_names_the_detection(engine):
 def test_reused_trees_carry_nothing_between_runs(kitchen):
     fresh = _strip_timings(Engine().run("put the red cup on the tray", kitchen))
     engine = Engine()
-    estop = scene_from_dict(
-        {
-            "estop": True,
-            "objects": [
-                {
-                    "id": "red_cup",
-                    "class": "cup",
-                    "color": "red",
-                    "position": [0.45, 0.1, 0.05],
-                    "size": [0.07, 0.07, 0.1],
-                    "confidence": 0.95,
-                },
-                {
-                    "id": "tray",
-                    "class": "tray",
-                    "position": [0.6, -0.35, 0.01],
-                    "size": [0.3, 0.22, 0.02],
-                    "confidence": 0.97,
-                    "fixed": True,
-                },
-            ],
-        }
-    )
+    tray = {
+        "id": "tray",
+        "class": "tray",
+        "position": [0.6, -0.35, 0.01],
+        "size": [0.3, 0.22, 0.02],
+        "confidence": 0.97,
+        "fixed": True,
+    }
+    estop = cup_scene(tray, estop=True, id="red_cup", color="red", position=[0.45, 0.1, 0.05])
     assert engine.run("put the red cup on the tray", estop).decision == "safety_error"
     engine.run("pick up the red cup, then pick up the blue cup", kitchen)
     assert _strip_timings(engine.run("put the red cup on the tray", kitchen)) == fresh

@@ -51,23 +51,7 @@ def test_override_dir_extends_and_overrides(tmp_path):
         ("lexicon.yaml", "verbs: [oops\n", "lexicon.yaml:2: invalid YAML"),
         ("motion.yaml", "execution:\n  tick_s: 0\n", "tick_s: must be > 0"),
         ("extra.yaml", "a: 1\n", "extra.yaml: not a rule file"),
-    ],
-)
-def test_bad_override_is_refused_with_file_and_line(tmp_path, name, text, message):
-    (tmp_path / name).write_text(text)
-    with pytest.raises(RulesError) as err:
-        load_rules(tmp_path)
-    assert message in str(err.value)
-
-
-def test_override_dir_must_exist(tmp_path):
-    with pytest.raises(RulesError, match="must be a folder"):
-        load_rules(tmp_path / "missing")
-
-
-@pytest.mark.parametrize(
-    ("name", "text", "message"),
-    [
+        # values out of range
         ("thresholds.yaml", "language:\n  unknown_word_penalty: 5\n", "unknown_word_penalty: must be >= 0 and <= 1"),
         (
             "thresholds.yaml",
@@ -84,8 +68,13 @@ def test_override_dir_must_exist(tmp_path):
         ("tasks.yaml", "clarify: {tree: 5}\n", "tasks.yaml:1: tree: must be str"),
     ],
 )
-def test_out_of_range_rules_are_refused(tmp_path, name, text, message):
+def test_bad_override_is_refused_with_file_and_line(tmp_path, name, text, message):
     (tmp_path / name).write_text(text)
     with pytest.raises(RulesError) as err:
         load_rules(tmp_path)
     assert message in str(err.value)
+
+
+def test_override_dir_must_exist(tmp_path):
+    with pytest.raises(RulesError, match="must be a folder"):
+        load_rules(tmp_path / "missing")

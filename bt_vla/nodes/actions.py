@@ -129,11 +129,15 @@ class Place(MoveTo):
     pose_name = "place"
 
 
-@register("open_gripper", "action", {}, moves=True, doc="Open the gripper fully (dropping anything it holds).")
-class OpenGripper(Action):
+class _Opening(Action):
+    """Opens the gripper fully; subclasses say what happens to the object it held."""
+
     def prepare(self) -> None:
         self.gripper_path = self.gripper_steps(self.ctx.world.robot.config.gripper.max_opening_m)
 
+
+@register("open_gripper", "action", {}, moves=True, doc="Open the gripper fully (dropping anything it holds).")
+class OpenGripper(_Opening):
     def finish(self) -> Status:
         dropped = self.ctx.world.detach()
         suffix = f"; dropped {dropped}" if dropped else ""
@@ -166,20 +170,14 @@ class CloseGripper(Action):
 
 
 @register("release", "action", {}, moves=True, doc="Open the gripper and let go of the held object.")
-class Release(Action):
-    def prepare(self) -> None:
-        self.gripper_path = self.gripper_steps(self.ctx.world.robot.config.gripper.max_opening_m)
-
+class Release(_Opening):
     def finish(self) -> Status:
         released = self.ctx.world.detach()
         return self.succeed(f"released {released}" if released else "released (nothing was held)")
 
 
 @register("hand_over", "action", {}, moves=True, doc="Open the gripper at the hand-over pose: the person takes it.")
-class HandOver(Action):
-    def prepare(self) -> None:
-        self.gripper_path = self.gripper_steps(self.ctx.world.robot.config.gripper.max_opening_m)
-
+class HandOver(_Opening):
     def finish(self) -> Status:
         given = self.ctx.world.detach(settle=False)  # it stays where the person took it
         if given is None:
