@@ -12,6 +12,7 @@ class Relation:
 
     kind: str
     reference: Reference
+    second: Reference | None = None  # "between A and B"
 
 
 @dataclass(frozen=True)
@@ -28,6 +29,15 @@ class Reference:
     relation: Relation | None = None
     pronoun: bool = False
     user: bool = False
+    robot: bool = False  # "you": the robot itself (an anchor for "closest to you")
+    plural: bool = False  # "the cups", "both cups", "all the cups"
+    count: int | None = None  # "two cups" -> 2; None with plural = every fitting object
+    superlative: str | None = None  # leftmost | rightmost | frontmost | backmost | nearest | farthest
+    anchor: Reference | None = None  # what nearest/farthest is measured from (default: the robot)
+    ordinal: int | None = None  # "the second cup" -> 2; -1 = the last
+    ordinal_from: str | None = None  # left | right | front | back ("the second cup from the right")
+    excluded: tuple[Reference, ...] = ()  # "any cup except the blue one", "not the red one"
+    other: bool = False  # "the other cup": not the one just used
 
     @property
     def indefinite(self) -> bool:
@@ -37,12 +47,34 @@ class Reference:
         """A short phrase for questions: "a blue bottle", "the small cup"."""
         if self.user:
             return "you"
+        if self.robot:
+            return "me"
         if self.pronoun:
             return f"'{self.text}'"
-        words = [*self.sizes, *self.colors, *self.adjectives, self.noun_word or self.noun or "object"]
+        noun = self.noun_word or self.noun or "object"
+        if self.plural and not self.noun_word:
+            noun += "s"
+        lead = []
+        if self.count:
+            lead.append(str(self.count))
+        if self.other:
+            lead.append("other")
+        if self.ordinal:
+            lead.append({1: "first", 2: "second", 3: "third", -1: "last"}.get(self.ordinal, f"{self.ordinal}th"))
+        if self.superlative:
+            lead.append(self.superlative)
+        words = [*lead, *self.sizes, *self.colors, *self.adjectives, noun]
         phrase = " ".join(words)
+        if self.ordinal_from:
+            phrase += f" from the {self.ordinal_from}"
         if self.relation is not None:
             phrase += f" {self.relation.kind.replace('_', ' ')} {self.relation.reference.describe()}"
+            if self.relation.second is not None:
+                phrase += f" and {self.relation.second.describe()}"
+        if self.anchor is not None:
+            phrase += f" to {self.anchor.describe()}"
+        for excluded in self.excluded:
+            phrase += f" other than {excluded.describe()}"
         if not article:
             return phrase
         if self.definite:
@@ -75,6 +107,7 @@ class ParsedInstruction:
     steps: tuple[Intent, ...]
     language_confidence: float
     unknown_words: tuple[str, ...] = field(default=())
+    repairs: tuple[tuple[str, str], ...] = field(default=())  # (said, taken as) spelling repairs
 
     @property
     def is_multi_step(self) -> bool:
@@ -86,4 +119,5 @@ class ParsedInstruction:
             "steps": [s.to_dict() for s in self.steps],
             "language_confidence": round(self.language_confidence, 4),
             "unknown_words": list(self.unknown_words),
+            "repairs": [{"said": a, "taken_as": b} for a, b in self.repairs],
         }

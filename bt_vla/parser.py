@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from bt_vla.errors import InstructionError
 from bt_vla.intent import Intent, ParsedInstruction, Reference, Relation
 from bt_vla.rulebase import Lexicon, RuleBase
+from bt_vla.words import WordNormalizer
 
 _TOKEN = re.compile(r"[^\s,.;:!?\"()\[\]{}]+|,")
 _SENTENCE_BREAK = re.compile(r"[.;:!?]+(?=\s|$)")
@@ -73,6 +74,11 @@ class _Parser:
         self.user_table = {(w,): "user" for w in self.lex.user_words}
         self.negations = {phrase: "not" for phrase in self.lex.negations}
         self.spatial = {k: v for k, v in self.lex.prepositions.items() if v != "to"}
+
+    def normalizer(self) -> WordNormalizer:
+        noun_words = {w for phrase in self.nouns for w in phrase}
+        known = self.lex.known_words() | noun_words | set(self.adjectives) | {"to", "from", "of", "with"}
+        return WordNormalizer(known, {" ".join(p) for p in self.nouns if len(p) == 1})
 
     # -- steps ---------------------------------------------------------------------------------
     def split_steps(self, tokens: list[str]) -> list[list[str]]:
@@ -140,7 +146,8 @@ class _Parser:
             destination = Reference(text=rest[0], user=True, definite=True)
             rest = rest[1:]
         rest = [t for t in rest if t not in self.lex.particles]
-        while rest and self._is_filler(rest[-1]) and rest[-1] not in self.lex.user_words:
+        keep = self.lex.user_words | self.lex.robot_words
+        while rest and self._is_filler(rest[-1]) and rest[-1] not in keep:
             rest.pop()
         rule = self.rules.tasks.get(task)
         takes_destination = rule is not None and ("destination" in rule.needs or rule.destination_default is not None)
@@ -148,7 +155,8 @@ class _Parser:
         if takes_destination:
             for k in range(len(rest)):
                 prep = _match(rest, k, self.lex.prepositions)
-                if prep:
+                sup = _match(rest, k, self.lex.superlatives) or _match(rest, k, self.lex.ordinal_sides)
+                if prep and not (sup and sup[1] > prep[1]):
                     target_tokens, dest_tokens, placement = rest[:k], rest[k + prep[1] :], prep[0]
                     break
         if dest_tokens is not None:
@@ -174,8 +182,11 @@ class _Parser:
             unknown = []  # each word is reported once
         return intents
 
-    def _split_objects(self, tokens: list[str]) -> list[list[str]]:
-        """'the red cup and the blue cup' -> two noun phrases; a lone noun phrase stays whole."""
+    def _split_objects(self, tokens: list[str], inside_between: bool = True) -> list[list[str]]:
+        """'the red cup and the blue cup' -> two noun phrases; a lone noun phrase stays whole, and so does
+        'the cup between the bottle and the tray'."""
+        if inside_between and "between" in tokens:
+            return [tokens]
         parts: list[list[str]] = [[]]
         i = 0
         while i < len(tokens):
@@ -193,28 +204,87 @@ class _Parser:
 
     # -- noun phrases --------------------------------------------------------------------------
     def noun_phrase(self, tokens: list[str], allow_relation: bool) -> tuple[Reference | None, list[str]]:
+        """Tokens of one noun phrase -> Reference. Handles, in this order: exclusions ("except the blue
+        one"), relations ("on the tray", "between A and B", "closest to me"), superlatives and sides
+        ("the leftmost cup", "the cup on the left"), then the simple phrase (article, quantity, ordinal,
+        colours, sizes, adjectives, noun)."""
         tokens = [t for t in tokens if t != ","]
         if not tokens:
             return None, []
-        if allow_relation:
-            for k in range(1, len(tokens)):
-                prep = _match(tokens, k, self.spatial)
-                if prep:
-                    head, head_unknown = self.noun_phrase(tokens[:k], allow_relation=False)
-                    other, other_unknown = self.noun_phrase(tokens[k + prep[1] :], allow_relation=True)
-                    if head is not None and other is not None:
-                        head = Reference(
-                            **{
-                                **head.__dict__,
-                                "relation": Relation(prep[0], other),
-                                "text": " ".join(tokens),
-                            }
-                        )
-                    return head, head_unknown + other_unknown
+        for k in range(len(tokens)):
+            exclusion = _match(tokens, k, self.lex.exclusions)
+            if exclusion and not (k == 0 and exclusion[1] == len(tokens)):
+                head, head_unknown = self.noun_phrase(tokens[:k], allow_relation) if k else (None, [])
+                excluded, ex_unknown = self.noun_phrase(tokens[k + exclusion[1] :], allow_relation=True)
+                if head is None:  # "not the red one": the thing meant is not named at all
+                    head = Reference(text=" ".join(tokens), definite=True)
+                if excluded is not None:
+                    head = replace(head, excluded=(*head.excluded, excluded), text=" ".join(tokens))
+                return head, head_unknown + ex_unknown
+        superlative: str | None = None
+        side: str | None = None
+        rest: list[str] = []
+        j = 0
+        while j < len(tokens):
+            sup = _match(tokens, j, self.lex.superlatives)
+            side_match = _match(tokens, j, self.lex.ordinal_sides)
+            prep = _match(tokens, j, self.spatial) if allow_relation and rest else None
+            lengths = {
+                "sup": sup[1] if sup else 0,
+                "side": side_match[1] if side_match else 0,
+                "prep": prep[1] if prep else 0,
+            }
+            best = max(lengths, key=lambda key: lengths[key])
+            if lengths[best] == 0:
+                rest.append(tokens[j])
+                j += 1
+                continue
+            if best == "prep":
+                head, unknown = self._relation(rest, tokens[j + prep[1] :], prep[0], " ".join(tokens))
+                if head is not None and (superlative or side):
+                    head = replace(head, superlative=head.superlative or superlative, ordinal_from=side)
+                return head, unknown
+            if best == "sup":
+                superlative = sup[0]
+                j += sup[1]
+            else:
+                side = side_match[0]
+                j += side_match[1]
+        ref, unknown = self._simple(rest, " ".join(tokens))
+        if ref is None and (superlative or side):
+            ref = Reference(text=" ".join(tokens), definite=True)  # "the left one" with "one" dropped
+        if ref is not None and (superlative or side):
+            ref = replace(ref, superlative=superlative, ordinal_from=side)
+            if ref.definite is None:
+                ref = replace(ref, definite=True)
+        return ref, unknown
+
+    def _relation(self, head_tokens: list[str], tail: list[str], kind: str, text: str):
+        head, unknown = self._simple(head_tokens, text)
+        if head is None:
+            return None, unknown
+        if kind == "between":
+            parts = self._split_objects(tail, inside_between=False)
+            first, u1 = self.noun_phrase(parts[0], allow_relation=False)
+            second, u2 = self.noun_phrase(parts[1], allow_relation=False) if len(parts) > 1 else (None, [])
+            if first is None:
+                return head, unknown + u1 + u2
+            return replace(head, relation=Relation("between", first, second), text=text), unknown + u1 + u2
+        other, other_unknown = self.noun_phrase(tail, allow_relation=True)
+        if other is None:
+            return head, unknown + other_unknown
+        if kind in ("closest_to", "farthest_from"):
+            sup = "nearest" if kind == "closest_to" else "farthest"
+            return replace(head, superlative=sup, anchor=other, text=text), unknown + other_unknown
+        return replace(head, relation=Relation(kind, other), text=text), unknown + other_unknown
+
+    def _simple(self, tokens: list[str], text: str) -> tuple[Reference | None, list[str]]:
         content = [t for t in tokens if not (t in self.lex.fillers and t not in self.lex.user_words)]
-        text = " ".join(tokens)
+        bare = [t for t in tokens if t not in self.lex.definite and t not in self.lex.indefinite]
         if content and tuple(content) in self.pronoun_table:
-            return Reference(text=text, pronoun=True, definite=True), []
+            return Reference(text=text, pronoun=True, definite=True, plural=content == ["them"]), []
+        if len(bare) == 1 and bare[0] in self.lex.robot_words:
+            return Reference(text=text, robot=True, definite=True), []
         if len(content) == 1 and content[0] in self.lex.user_words:
             return Reference(text=text, user=True, definite=True), []
         definite: bool | None = None
@@ -223,17 +293,40 @@ class _Parser:
         adjectives: list[str] = []
         nouns: list[tuple[str, str]] = []
         unknown: list[str] = []
+        plural = False
+        count: int | None = None
+        ordinal: int | None = None
+        other = False
         j = 0
         while j < len(tokens):
             tok = tokens[j]
             noun = _match(tokens, j, self.nouns)
-            if tok in self.lex.definite and not nouns and definite is None:
+            quantity = _match(tokens, j, self.lex.quantities) if not nouns else None
+            nth = _match(tokens, j, self.lex.ordinals) if not nouns else None
+            if quantity and (not noun or quantity[1] >= noun[1]):
+                plural, count = True, (quantity[0] if quantity[0] > 0 else None)  # 0 = all
+                j += quantity[1]
+                continue
+            if nth and (not noun or nth[1] >= noun[1]):
+                ordinal = nth[0]
+                definite = True if definite is None else definite
+                j += nth[1]
+                continue
+            if tok.isdigit() and not nouns and 0 < int(tok) < 100:
+                plural, count = True, int(tok)
+            elif tok in self.lex.others and not nouns:
+                other = True
+            elif tok in self.lex.definite and not nouns and definite is None:
                 definite = True
             elif tok in self.lex.indefinite and not nouns and definite is None:
                 definite = False
+                if tok == "another":
+                    other = True
             elif noun:
                 if tok in self.lex.indefinite_nouns and definite is None:
                     definite = False  # "something", "anything": any fitting object will do
+                if isinstance(tokens[j + noun[1] - 1], PluralWord):
+                    plural = True
                 nouns.append((noun[0], " ".join(tokens[j : j + noun[1]])))
                 j += noun[1]
                 continue
@@ -248,7 +341,7 @@ class _Parser:
             else:
                 unknown.append(tok)
             j += 1
-        if not nouns and not colors and not sizes and not adjectives and not unknown:
+        if not (nouns or colors or sizes or adjectives or unknown or count or ordinal or other or plural):
             return None, []
         if nouns:
             noun, noun_word = nouns[-1]
@@ -258,6 +351,8 @@ class _Parser:
             noun = noun_word = unknown[-1]
         else:
             noun, noun_word = None, None
+        if plural and count is None and definite is False:
+            count = None  # "some cups": any of them, all that fit
         return (
             Reference(
                 text=text,
@@ -267,9 +362,19 @@ class _Parser:
                 sizes=tuple(sizes),
                 adjectives=tuple(adjectives),
                 definite=definite,
+                plural=plural,
+                count=count,
+                ordinal=ordinal,
+                other=other,
             ),
             unknown,
         )
+
+
+class PluralWord(str):
+    """A noun token that was said in the plural ("cups" -> "cup"); equal to its singular everywhere."""
+
+    __slots__ = ()
 
 
 def parse(text: str, rules: RuleBase, vocabulary: Vocabulary | None = None) -> ParsedInstruction:
@@ -279,11 +384,19 @@ def parse(text: str, rules: RuleBase, vocabulary: Vocabulary | None = None) -> P
     if len(text) > _MAX_INSTRUCTION_CHARS:
         raise InstructionError(f"the instruction is {len(text)} characters long; the limit is {_MAX_INSTRUCTION_CHARS}")
     parser = _Parser(rules, vocabulary)
-    tokens = tokenize(text)
+    tokens, plurals, repairs = parser.normalizer().normalize(tokenize(text))
+    tokens = [PluralWord(t) if i in plurals else t for i, t in enumerate(tokens)]
     steps = [intent for seg in parser.split_steps(tokens) for intent in parser.step(seg)]
     steps = steps or [Intent(text, None, None, None, None)]
     unknown = tuple(w for s in steps for w in s.unknown_words)
-    confidence = (1.0 - rules.thresholds.unknown_word_penalty) ** len(unknown)
+    t = rules.thresholds
+    confidence = (1.0 - t.unknown_word_penalty) ** len(unknown) * (1.0 - t.repaired_word_penalty) ** len(repairs)
     if any(s.task is None for s in steps):
         confidence *= 0.5
-    return ParsedInstruction(text=text, steps=tuple(steps), language_confidence=confidence, unknown_words=unknown)
+    return ParsedInstruction(
+        text=text,
+        steps=tuple(steps),
+        language_confidence=confidence,
+        unknown_words=unknown,
+        repairs=tuple((r.said, r.meant) for r in repairs),
+    )

@@ -41,6 +41,13 @@ class Lexicon:
     conjunctions: tuple[tuple[str, ...], ...]
     negations: tuple[tuple[str, ...], ...] = ()
     indefinite_nouns: frozenset[str] = frozenset()
+    quantities: dict[tuple[str, ...], int] = field(default_factory=dict)  # 0 = all
+    superlatives: dict[tuple[str, ...], str] = field(default_factory=dict)
+    ordinals: dict[tuple[str, ...], int] = field(default_factory=dict)
+    ordinal_sides: dict[tuple[str, ...], str] = field(default_factory=dict)
+    others: frozenset[str] = frozenset()
+    exclusions: dict[tuple[str, ...], str] = field(default_factory=dict)
+    robot_words: frozenset[str] = frozenset()
 
     @property
     def generic_nouns(self) -> frozenset[str]:
@@ -54,6 +61,10 @@ class Lexicon:
                 words.update(phrase)
         for phrase in (*self.conjunctions, *self.negations):
             words.update(phrase)
+        for table in (self.quantities, self.superlatives, self.ordinals, self.ordinal_sides, self.exclusions):
+            for phrase in table:
+                words.update(phrase)
+        words.update(self.others, self.robot_words, self.indefinite_nouns)
         words.update(self.colors, self.sizes, self.particles, self.definite, self.indefinite)
         words.update(self.fillers, self.user_words)
         return words
@@ -75,6 +86,7 @@ class Thresholds:
     low: float
     weights: dict[str, float]
     unknown_word_penalty: float
+    repaired_word_penalty: float
     ambiguity_ratio: float
     min_score: float
     noun_scores: dict[str, float]
@@ -263,11 +275,41 @@ def _lexicon(d: dict) -> Lexicon:
         user_words=frozenset(_phrases(d, "user_words")),
         pronouns=pronouns,
         conjunctions=tuple(sorted((_words(c) for c in _phrases(d, "conjunctions")), key=len, reverse=True)),
-        negations=tuple(_words(n) for n in _phrases(d, "negations")),
+        negations=tuple(_words(n) for n in _phrases(d, "negations")) if "negations" in d else (),
+        quantities={
+            k: (0 if v == "all" else _int_key(d, "quantities", v))
+            for k, v in _optional_table(d, "quantities").items()
+        },
+        superlatives=_optional_table(d, "superlatives", allowed=SUPERLATIVES),
+        ordinals={k: _int_key(d, "ordinals", v) for k, v in _optional_table(d, "ordinals").items()},
+        ordinal_sides=_optional_table(d, "ordinal_sides", allowed=("left", "right", "front", "back")),
+        others=frozenset(_phrases(d, "others")) if "others" in d else frozenset(),
+        exclusions={_words(p): "not" for p in _phrases(d, "exclusions")} if "exclusions" in d else {},
+        robot_words=frozenset(_phrases(d, "robot_words")) if "robot_words" in d else frozenset(),
         indefinite_nouns=frozenset(_phrases(articles, "indefinite_nouns"))
         if "indefinite_nouns" in articles
         else frozenset(),
     )
+
+
+SUPERLATIVES = ("leftmost", "rightmost", "frontmost", "backmost", "nearest", "farthest")
+
+
+def _optional_table(d: dict, key: str, allowed: tuple[str, ...] = ()) -> dict[tuple[str, ...], str]:
+    if key not in d:
+        return {}
+    table = _table(d, key)
+    for canonical in d[key]:
+        if allowed and str(canonical) not in allowed:
+            raise RulesError(f"{where(d[key], canonical)}: {key}.{canonical}: must be one of {', '.join(allowed)}")
+    return table
+
+
+def _int_key(d: dict, key: str, value: str) -> int:
+    try:
+        return int(value)
+    except ValueError:
+        raise RulesError(f"{where(d[key])}: {key}: {value!r} must be a whole number") from None
 
 
 def _tasks(d: dict) -> dict[str, TaskRule]:
@@ -331,6 +373,7 @@ def _thresholds(d: dict) -> Thresholds:
         low=low,
         weights=weights,
         unknown_word_penalty=_num(lang, "unknown_word_penalty", 0.0, 1.0),
+        repaired_word_penalty=_num(lang, "repaired_word_penalty", 0.0, 1.0),
         ambiguity_ratio=_num(grounding, "ambiguity_ratio", 0.0, 1.0, above=True),
         min_score=_num(grounding, "min_score", 0.0, 1.0),
         noun_scores={k: _num(noun_scores, k, 0.0, 1.0) for k in ("class", "alias", "category", "generic")},

@@ -101,8 +101,9 @@ def test_joined_objects_share_verb_and_destination(rules):
 
 
 def test_words_in_any_script_are_reported_not_dropped(rules):
-    parsed = parse("pick up the réd cup 🙂", rules)
-    assert parsed.unknown_words == ("réd", "🙂")
+    parsed = parse("pick up the réd cup 🙂 ピック", rules)
+    assert parsed.unknown_words == ("🙂", "ピック")
+    assert parsed.repairs == (("réd", "red"),)
 
 
 def test_something_is_indefinite(rules):

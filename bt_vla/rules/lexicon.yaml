@@ -62,6 +62,10 @@ prepositions:
   in: [in, into, inside, within]
   to: [to, towards, toward]
   near: [near, next to, beside, by, close to]
+  under: [under, beneath, below, underneath]
+  between: [between]
+  closest_to: [closest to, nearest to]
+  farthest_from: [farthest from, furthest from]
   left_of: [left of, to the left of, on the left of]
   right_of: [right of, to the right of, on the right of]
   in_front_of: [in front of]
@@ -89,3 +93,43 @@ pronouns: [it, that, them, this one, that one]
 
 # words that join two steps into a multi-step instruction
 conjunctions: [and then, after that, then, and, afterwards, next]
+
+# "both cups", "two cups", "all the cups": how many objects the step is about
+quantities:
+  all: [all, every, each]
+  "2": [two, both, pair of]
+  "3": [three]
+  "4": [four]
+  "5": [five]
+
+# which one of the fitting objects, by position from the robot's point of view
+superlatives:
+  leftmost: [leftmost, left, on the left, at left, at the left, to the left, left-hand, left hand]
+  rightmost: [rightmost, right, on the right, at right, at the right, to the right, right-hand, right hand]
+  frontmost: [frontmost, in front, at the front]
+  backmost: [backmost, at the back, in the back, rear]
+  nearest: [nearest, closest]
+  farthest: [farthest, furthest]
+
+# "the second cup (from the left)"; the default side is the left
+ordinals:
+  "1": [first]
+  "2": [second]
+  "3": [third]
+  "4": [fourth]
+  "-1": [last]
+ordinal_sides:
+  left: [from the left, from left]
+  right: [from the right, from right]
+  front: [from the front]
+  back: [from the back]
+
+# "the other cup": not the object just used
+others: [other]
+
+# "any cup except the blue one", "a fruit that isn't an apple", "not the red one"
+exclusions: [except, except for, but not, other than, apart from, not, "that isn't", that isnt, that is not,
+             "which isn't", which isnt, which is not, "that's not", "that aren't", that are not]
+
+# words that mean the robot itself ("the cup closest to you")
+robot_words: [you, yourself]

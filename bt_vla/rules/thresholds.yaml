@@ -13,6 +13,8 @@ confidence:
 language:
   # each word the lexicon does not know multiplies the language confidence by (1 - penalty)
   unknown_word_penalty: 0.1
+  # each word taken as a near-spelling of a known word ("botle" -> bottle) costs this much
+  repaired_word_penalty: 0.05
 
 grounding:
   # a definite reference is ambiguous when the runner-up scores at least this fraction of the best
