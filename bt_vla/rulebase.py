@@ -277,8 +277,7 @@ def _lexicon(d: dict) -> Lexicon:
         conjunctions=tuple(sorted((_words(c) for c in _phrases(d, "conjunctions")), key=len, reverse=True)),
         negations=tuple(_words(n) for n in _phrases(d, "negations")) if "negations" in d else (),
         quantities={
-            k: (0 if v == "all" else _int_key(d, "quantities", v))
-            for k, v in _optional_table(d, "quantities").items()
+            k: (0 if v == "all" else _int_key(d, "quantities", v)) for k, v in _optional_table(d, "quantities").items()
         },
         superlatives=_optional_table(d, "superlatives", allowed=SUPERLATIVES),
         ordinals={k: _int_key(d, "ordinals", v) for k, v in _optional_table(d, "ordinals").items()},

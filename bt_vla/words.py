@@ -14,6 +14,7 @@ import lemminflect
 from rapidfuzz import process
 from rapidfuzz.distance import OSA
 
+
 @functools.lru_cache(maxsize=4096)
 def singular(word: str) -> str | None:
     """The singular of an English plural noun, or None when ``word`` is not a plural."""
