@@ -9,7 +9,7 @@ overall confidence) but breaks ties when any fitting object will do.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -19,6 +19,7 @@ from bt_vla.scene import Scene, SceneObject
 
 _NEAR_M = 0.25
 _ON_TOLERANCE_M = 0.03
+_TIE_M = 0.02  # superlatives closer than this cannot be told apart
 
 
 @dataclass(frozen=True)
@@ -41,12 +42,18 @@ class Grounding:
     candidates: tuple[Candidate, ...]  # every fitting object, best first
     tied: tuple[str, ...]  # the ones the robot cannot choose between (ambiguous only)
     confidence: float
+    chosen_all: tuple[str, ...] = ()  # status "multiple": every object the plural reference means
+    note: str | None = None  # why nothing fits when it is not the plain "I can't see it"
+
+    @property
+    def ids(self) -> tuple[str, ...]:
+        return self.chosen_all or ((self.chosen,) if self.chosen else ())
 
     def to_dict(self) -> dict[str, object]:
         return {
             "reference": self.reference.text,
             "status": self.status,
-            "chosen": self.chosen,
+            "chosen": list(self.chosen_all) if self.chosen_all else self.chosen,
             "candidates": [c.to_dict() for c in self.candidates],
         }
 
@@ -62,15 +69,27 @@ class Grounder:
         scene: Scene,
         objects: dict[str, SceneObject] | None = None,
         prefer_movable: bool = False,
+        recent: tuple[str, ...] = (),
     ) -> Grounding:
         """``prefer_movable`` halves the score of fixed objects, so "pick up something" means an object
-        that can be picked, while "pick up the table" still grounds (and is then refused)."""
+        that can be picked, while "pick up the table" still grounds (and is then refused). ``recent`` are
+        the objects just talked about: "the other cup" means one of the rest."""
         objects = objects if objects is not None else {o.id: o for o in scene.objects}
-        scored = self.score_all(ref, list(objects.values()))
+        pool = list(objects.values())
+        scored = self.score_all(ref, pool)
         if prefer_movable:
             scored = [
                 Candidate(c.object_id, c.score * 0.5, c.why + ", fixed") if objects[c.object_id].fixed else c
                 for c in scored
+            ]
+        for excluded in ref.excluded:
+            generic = excluded.noun is None or excluded.noun in self.lex.generic_nouns
+            what = replace(excluded, noun=ref.noun, noun_word=ref.noun_word) if generic else excluded
+            out = {c.object_id for c in self.score_all(what, pool) if c.score >= self.t.min_score}
+            scored = [Candidate(c.object_id, 0.0, f"{c.why}, excluded") if c.object_id in out else c for c in scored]
+        if ref.other and recent:
+            scored = [
+                Candidate(c.object_id, 0.0, f"{c.why}, just used") if c.object_id in recent else c for c in scored
             ]
         fitting = sorted(
             (c for c in scored if c.score >= self.t.min_score),
@@ -78,6 +97,12 @@ class Grounder:
         )
         if not fitting:
             return Grounding(ref, "none", None, tuple(), (), 0.0)
+        if ref.superlative:
+            return self._extreme(ref, fitting, objects, scene)
+        if ref.ordinal:
+            return self._nth(ref, fitting, objects)
+        if ref.plural:
+            return self._many(ref, fitting, objects)
         best = fitting[0]
         runner_up = fitting[1].score if len(fitting) > 1 else 0.0
         if ref.indefinite:
@@ -99,6 +124,79 @@ class Grounder:
             )
         margin = 1.0 - 0.5 * (runner_up / best.score) ** 2
         return Grounding(ref, "unique", best.object_id, tuple(fitting), (), best.score * margin)
+
+    # -- which of several ----------------------------------------------------------------------
+    def _extreme(self, ref: Reference, fitting: list[Candidate], objects: dict[str, SceneObject], scene: Scene):
+        """The leftmost / rightmost / frontmost / backmost / nearest / farthest of the fitting objects."""
+        anchor = self._anchor_point(ref, scene, objects)
+        if anchor is None:
+            return Grounding(ref, "none", None, tuple(fitting), (), 0.0, note=self._anchor_note(ref))
+
+        def key(c: Candidate) -> float:
+            p = np.array(objects[c.object_id].position)
+            return {
+                "leftmost": -p[1],
+                "rightmost": p[1],
+                "frontmost": p[0],
+                "backmost": -p[0],
+                "nearest": float(np.linalg.norm(p - anchor)),
+                "farthest": -float(np.linalg.norm(p - anchor)),
+            }[ref.superlative or "nearest"]
+
+        ranked = sorted(fitting, key=key)
+        if len(ranked) > 1 and abs(key(ranked[1]) - key(ranked[0])) < _TIE_M:
+            tied = tuple(c.object_id for c in ranked if abs(key(c) - key(ranked[0])) < _TIE_M)
+            return Grounding(ref, "ambiguous", None, tuple(ranked), tied, ranked[0].score * 0.5)
+        margin = min(1.0, abs(key(ranked[1]) - key(ranked[0])) / 0.05) if len(ranked) > 1 else 1.0
+        confidence = ranked[0].score * (0.8 + 0.2 * margin)
+        return Grounding(ref, "unique", ranked[0].object_id, tuple(ranked), (), confidence)
+
+    def _anchor_point(self, ref: Reference, scene: Scene, objects: dict[str, SceneObject]) -> np.ndarray | None:
+        if ref.anchor is None or ref.anchor.robot:
+            return np.array(scene.robot_base[:3])
+        if ref.anchor.user:
+            return np.array(scene.user) if scene.user is not None else None
+        found = self.ground(ref.anchor, scene, objects)
+        return np.array(objects[found.candidates[0].object_id].position) if found.candidates else None
+
+    def _anchor_note(self, ref: Reference) -> str:
+        if ref.anchor is not None and ref.anchor.user:
+            return "I don't know where you are: the scene has no user point."
+        return f"I can't see {ref.anchor.describe() if ref.anchor else 'what to measure from'}."
+
+    def _nth(self, ref: Reference, fitting: list[Candidate], objects: dict[str, SceneObject]) -> Grounding:
+        """ "the second cup (from the left)": count along one side; the last with ordinal -1."""
+        side = ref.ordinal_from or "left"
+        axis, sign = {"left": (1, -1.0), "right": (1, 1.0), "front": (0, 1.0), "back": (0, -1.0)}[side]
+        ranked = sorted(fitting, key=lambda c: (sign * objects[c.object_id].position[axis], c.object_id))
+        n = ref.ordinal or 1
+        if n > len(ranked):
+            noun = ref.noun_word or ref.noun or "object"
+            note = f"I can see only {len(ranked)} {noun}{'s' if len(ranked) != 1 else ''}."
+            return Grounding(ref, "none", None, tuple(ranked), (), 0.0, note=note)
+        chosen = ranked[n - 1] if n > 0 else ranked[-1]
+        return Grounding(ref, "unique", chosen.object_id, tuple(ranked), (), chosen.score)
+
+    def _many(self, ref: Reference, fitting: list[Candidate], objects: dict[str, SceneObject]) -> Grounding:
+        """Plural references: all that fit, or exactly ``count`` of them."""
+        left_to_right = tuple(
+            sorted((c.object_id for c in fitting), key=lambda i: (-objects[i].position[1], objects[i].position[0], i))
+        )
+        noun = ref.noun_word or ref.noun or "object"
+        if ref.count is not None and len(fitting) < ref.count:
+            note = f"I can see only {len(fitting)} {noun}{'s' if len(fitting) != 1 else ''}, not {ref.count}."
+            return Grounding(ref, "none", None, tuple(fitting), (), 0.0, note=note)
+        if ref.count is not None and len(fitting) > ref.count:
+            if not ref.indefinite:
+                return Grounding(ref, "ambiguous", None, tuple(fitting), left_to_right, fitting[0].score * 0.5)
+            best = tuple(c.object_id for c in fitting[: ref.count])
+            chosen = tuple(i for i in left_to_right if i in best)
+            return Grounding(
+                ref, "multiple", None, tuple(fitting), (), min(c.score for c in fitting[: ref.count]), chosen_all=chosen
+            )
+        return Grounding(
+            ref, "multiple", None, tuple(fitting), (), min(c.score for c in fitting), chosen_all=left_to_right
+        )
 
     # -- scoring -------------------------------------------------------------------------------
     def score_all(self, ref: Reference, objects: list[SceneObject]) -> list[Candidate]:
@@ -190,6 +288,15 @@ class Grounder:
         others = [o for o in objects if o.id != obj.id]
         anchors = [c for c in self.score_all(relation.reference, others) if c.score >= self.t.min_score]
         by_id = {o.id: o for o in others}
+        if relation.kind == "between":
+            if relation.second is None:
+                return False, "between needs two objects"
+            seconds = [c for c in self.score_all(relation.second, others) if c.score >= self.t.min_score]
+            for a in anchors:
+                for b in seconds:
+                    if a.object_id != b.object_id and _between(obj, by_id[a.object_id], by_id[b.object_id]):
+                        return True, f"between {a.object_id} and {b.object_id}"
+            return False, f"not between {relation.reference.describe()} and {relation.second.describe()}"
         for anchor in sorted(anchors, key=lambda c: -c.score):
             if _relation(obj, by_id[anchor.object_id], relation.kind):
                 return True, f"{relation.kind.replace('_', ' ')} {anchor.object_id}"
@@ -204,6 +311,8 @@ def _relation(a: SceneObject, b: SceneObject, kind: str) -> bool:
         return overlap_xy and abs(a.bottom - b.top) <= _ON_TOLERANCE_M
     if kind == "in":
         return bool(np.all(np.abs(pa - pb) <= sb / 2))
+    if kind == "under":
+        return overlap_xy and a.top <= b.bottom + _ON_TOLERANCE_M
     if kind == "near":
         gap = np.maximum(np.abs(pa - pb) - (sa + sb) / 2, 0)
         return float(np.linalg.norm(gap)) <= _NEAR_M
@@ -216,6 +325,18 @@ def _relation(a: SceneObject, b: SceneObject, kind: str) -> bool:
     if kind == "behind":
         return pa[0] > pb[0]
     return False
+
+
+def _between(obj: SceneObject, a: SceneObject, b: SceneObject) -> bool:
+    """Is ``obj`` on the way from ``a`` to ``b`` (in the table plane), near the line joining them?"""
+    p, pa, pb = (np.array(o.position[:2]) for o in (obj, a, b))
+    ab = pb - pa
+    length = float(np.linalg.norm(ab))
+    if length < 1e-9:
+        return False
+    t = float(np.dot(p - pa, ab) / length**2)
+    off = float(np.linalg.norm(p - (pa + t * ab)))
+    return 0.0 < t < 1.0 and off <= max(0.1, 0.25 * length)
 
 
 def describe_candidates(ids: tuple[str, ...], objects: dict[str, SceneObject]) -> list[str]:

@@ -7,7 +7,7 @@ a task without a needed slot asks for it; an unknown verb is a question, never a
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from bt_vla.grounding import Grounder, Grounding, describe_candidates, join_or
 from bt_vla.intent import Intent, ParsedInstruction, Reference
@@ -58,13 +58,13 @@ class Resolver:
 
     def resolve(self, parsed: ParsedInstruction, scene: Scene, objects: dict[str, SceneObject]) -> Resolution:
         res = Resolution()
-        previous: str | None = None
+        previous: tuple[str, ...] = ()  # the objects the last step was about ("it", "them", "the other")
         for intent in parsed.steps:
-            step = self._step(intent, scene, objects, previous, res)
-            if step is None:
+            steps = self._step(intent, scene, objects, previous, res)
+            if steps is None:
                 return res
-            res.steps.append(step)
-            previous = step.target
+            res.steps.extend(steps)
+            previous = tuple(s.target for s in steps)
         return res
 
     def _ask(self, res: Resolution, question: str, reason: str, candidates: tuple[str, ...] = ()) -> None:
@@ -77,9 +77,9 @@ class Resolver:
         intent: Intent,
         scene: Scene,
         objects: dict[str, SceneObject],
-        previous: str | None,
+        previous: tuple[str, ...],
         res: Resolution,
-    ) -> GroundedStep | None:
+    ) -> list[GroundedStep] | None:
         rules = self.rules
         if intent.task is None:
             if intent.unknown_words:
@@ -119,9 +119,10 @@ class Resolver:
         if intent.target is None:
             self._ask(res, f"What should I {verb}?", f"'{intent.text}' names no object")
             return None
-        target = self._ground(intent.target, scene, objects, previous, res, role="target", exclude=None)
-        if target is None:
+        targets = self._ground(intent.target, scene, objects, previous, res, role="target", exclude=None)
+        if targets is None:
             return None
+        target = targets[0]
         params = {"target": target}
         destination: str | None = None
         if "destination" in rule.needs or rule.destination_default is not None:
@@ -150,45 +151,62 @@ class Resolver:
                         f"placement '{placement}' is not supported",
                     )
                     return None
-                destination = self._ground(destination_ref, scene, objects, previous, res, "destination", target)
-                if destination is None:
+                found = self._ground(destination_ref, scene, objects, previous, res, "destination", target)
+                if found is None:
                     return None
+                if len(found) > 1:
+                    phrases = describe_candidates(found, objects)
+                    self._ask(
+                        res, f"Where exactly: {join_or(phrases)}?", "the destination names several objects", found
+                    )
+                    return None
+                destination = found[0]
                 if "destination" in rule.needs:
                     params["destination"] = destination
                     params["placement"] = "in" if placement == "in" else "on"
-        return GroundedStep(task, rule.tree, params, target, destination)
+        steps = []
+        for one in targets:
+            if one == destination:
+                self._ask(
+                    res,
+                    f"I can't put the {objects[one].label()} on itself. Where should it go?",
+                    f"{one} is both the object and its destination",
+                )
+                return None
+            steps.append(GroundedStep(task, rule.tree, {**params, "target": one}, one, destination))
+        return steps
 
     def _ground(
         self,
         ref: Reference,
         scene: Scene,
         objects: dict[str, SceneObject],
-        previous: str | None,
+        previous: tuple[str, ...],
         res: Resolution,
         role: str,
         exclude: str | None,
-    ) -> str | None:
+    ) -> tuple[str, ...] | None:
+        """The object ids ``ref`` means (one, or several for a plural), or None after asking."""
         if ref.pronoun:
-            if previous is None:
+            if not previous:
                 self._ask(res, f"What do you mean by '{ref.text}'?", f"'{ref.text}' refers to nothing said before")
                 return None
-            return previous
+            return previous if ref.plural else previous[-1:]
         if ref.user:
             self._ask(res, "I can't do that to you. Which object do you mean?", "the target refers to the user")
             return None
         pool = {k: v for k, v in objects.items() if k != exclude}
-        grounding = self.grounder.ground(ref, scene, pool, prefer_movable=role == "target")
+        grounding = self.grounder.ground(ref, scene, pool, prefer_movable=role == "target", recent=previous)
         res.groundings.append(grounding)
         if grounding.status == "none":
-            wanted = Reference(**{**ref.__dict__, "definite": False}).describe()
-            self._ask(
-                res,
-                f"I can't see {wanted}. {_what_i_see(objects)}",
-                f"nothing in the scene fits '{ref.text}' ({role})",
-            )
+            wanted = replace(ref, definite=False).describe()
+            question = grounding.note or f"I can't see {wanted}."
+            self._ask(res, f"{question} {_what_i_see(objects)}", f"nothing in the scene fits '{ref.text}' ({role})")
             return None
         if grounding.status == "ambiguous":
             noun = ref.noun_word if ref.noun_word and ref.noun not in self.rules.lexicon.generic_nouns else "one"
+            if ref.plural and ref.count:
+                noun = f"{ref.count} {noun}s"
             phrases = describe_candidates(grounding.tied, objects)
             self._ask(
                 res,
@@ -197,8 +215,11 @@ class Resolver:
                 grounding.tied,
             )
             return None
-        chosen = grounding.chosen
-        assert chosen is not None
+        ids = grounding.ids
         how = "best of several fitting" if ref.indefinite and len(grounding.candidates) > 1 else "the one fitting"
-        res.reasons.append(f"'{ref.text}' -> {chosen} ({how}, score {grounding.candidates[0].score:.2f})")
-        return chosen
+        if ref.superlative or ref.ordinal:
+            how = f"the {replace(ref, definite=False).describe(article=False)}"
+        if len(ids) > 1:
+            how = f"all {len(ids)} fitting" if ref.count is None else f"{len(ids)} of the fitting"
+        res.reasons.append(f"'{ref.text}' -> {', '.join(ids)} ({how}, score {grounding.candidates[0].score:.2f})")
+        return ids

@@ -154,7 +154,7 @@ def test_crowded_destination_refuses_for_clearance(engine):
                     "id": "tray",
                     "class": "tray",
                     "position": [0.5, -0.2, 0.01],
-                    "size": [0.3, 0.2, 0.02],
+                    "size": [0.12, 0.12, 0.02],  # a small tray: no spot on it is clear of the jar
                     "confidence": 0.95,
                     "fixed": True,
                 },
@@ -171,6 +171,7 @@ def test_crowded_destination_refuses_for_clearance(engine):
     r = engine.run("put the cup on the tray", s)
     assert r.decision == "safety_error"
     assert r.safety[0]["check"] == "clearance" and "jar" in r.safety[0]["detail"]
+    assert "no other spot on tray is clear" in r.safety[0]["detail"]
     assert not r.plan or all(p["action"] == "hold_position" for p in r.plan)  # refused before anything moved
 
 
@@ -283,3 +284,13 @@ def test_reused_trees_carry_nothing_between_runs(kitchen):
     assert engine.run("put the red cup on the tray", estop).decision == "safety_error"
     engine.run("pick up the red cup, then pick up the blue cup", kitchen)
     assert _strip_timings(engine.run("put the red cup on the tray", kitchen)) == fresh
+
+
+def test_two_objects_for_one_destination_are_set_side_by_side(engine, kitchen):
+    r = engine.run("put both cups on the tray", kitchen)
+    assert r.decision == "complex_task" and r.outcome == "success" and r.targets == ["red_cup", "blue_cup"]
+    tray = kitchen.get("tray")
+    red, blue = (np.array(r.final_positions[i]) for i in ("red_cup", "blue_cup"))
+    for cup in (red, blue):
+        assert abs(cup[0] - tray.position[0]) <= tray.size[0] / 2 and abs(cup[1] - tray.position[1]) <= tray.size[1] / 2
+    assert np.linalg.norm(red[:2] - blue[:2]) >= 0.07 + engine.rules.safety.collision_clearance_m - 1e-9

@@ -157,24 +157,43 @@ class PlacementClear(Leaf):
             )
             ctx.check("clearance", False, detail)
             return self.fail(detail)
-        goal = resting_centre(obj, dest, placement, ctx.rules.motion.place_clearance_m)
+        centre = resting_centre(obj, dest, placement, ctx.rules.motion.place_clearance_m)
         size = np.array(obj.size)
         supports = {o.id for o in ctx.world.objects.values() if _supports(o, dest)}
-        for other in ctx.world.objects.values():
-            if other.id in (obj.id, dest.id) or other.id in supports:
-                continue
-            gap = boxes_gap(goal, size, np.array(other.position), np.array(other.size))
-            if gap < clearance:
-                detail = (
-                    f"{obj.id} set {placement} {dest.id} would be {gap * 100:.1f} cm from {other.id}; "
-                    f"clearance {clearance * 100:.1f} cm"
-                )
-                ctx.check("clearance", False, detail)
-                return self.fail(detail)
+        others = [o for o in ctx.world.objects.values() if o.id not in (obj.id, dest.id) and o.id not in supports]
+        goal, blocker = None, None
+        for spot in _spots(centre, obj, dest, clearance):
+            gaps = [(boxes_gap(spot, size, np.array(o.position), np.array(o.size)), o.id) for o in others]
+            closest = min(gaps, default=(np.inf, None))
+            if closest[0] >= clearance:
+                goal = spot
+                break
+            if blocker is None:
+                blocker = closest  # what is in the way at the preferred (central) spot
+        if goal is None:
+            gap, other_id = blocker if blocker is not None else (0.0, "?")
+            detail = (
+                f"{obj.id} set {placement} {dest.id} would be {gap * 100:.1f} cm from {other_id}; "
+                f"clearance {clearance * 100:.1f} cm, and no other spot {placement} {dest.id} is clear"
+            )
+            ctx.check("clearance", False, detail)
+            return self.fail(detail)
         ctx.place_goals[obj.id] = goal
         detail = f"{obj.id} fits {placement} {dest.id} at [{', '.join(f'{v:.3f}' for v in goal)}]"
         ctx.check("clearance", True, detail)
         return self.succeed(detail)
+
+
+def _spots(centre: np.ndarray, obj, dest, clearance: float) -> list[np.ndarray]:
+    """Where on (or in) ``dest`` the object may go: its centre first, then a 5 x 5 grid of spots that keep
+    the object's footprint on the destination, nearest to the centre first."""
+    reach = [max(0.0, (dest.size[i] - obj.size[i]) / 2 - clearance) for i in (0, 1)]
+    spots = [
+        centre + np.array([fx * reach[0], fy * reach[1], 0.0])
+        for fx in (-1.0, -0.5, 0.0, 0.5, 1.0)
+        for fy in (-1.0, -0.5, 0.0, 0.5, 1.0)
+    ]
+    return sorted(spots, key=lambda p: (float(np.linalg.norm(p[:2] - centre[:2])), p[0], p[1]))
 
 
 def _supports(lower, upper) -> bool:
