@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import traceback
 from collections.abc import Sequence
@@ -95,6 +96,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BtVlaError as exc:
         print(f"bt-vla: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # stdout closed early (e.g. piped into head): the reader had enough
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except KeyboardInterrupt:
         print("bt-vla: interrupted", file=sys.stderr)
         return 130
@@ -120,10 +124,14 @@ def _run(args: argparse.Namespace) -> int:
     engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot)
     scene = engine.load_scene(_scene_path(args.scene))
     record = engine.run(args.instruction, scene)
-    if args.json:
-        sys.stdout.write(record.to_json() + "\n")
-    else:
-        print(format_summary(record, show_trace=args.trace))
+    try:
+        if args.json:
+            sys.stdout.write(record.to_json() + "\n")
+        else:
+            print(format_summary(record, show_trace=args.trace))
+        sys.stdout.flush()
+    except BrokenPipeError:  # the reader (head, a closed pipe) left early: not our error
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return record.exit_code
 
 
@@ -195,7 +203,8 @@ def _show(args: argparse.Namespace) -> int:
     for name, decl in spec.params.items():
         req = "required" if decl.get("required") else f"default {decl.get('default')!r}"
         print(f"  param {name} ({req}): {decl.get('doc', '')}")
-    root = library.build(spec.name, None, {p: f"${p}" for p in spec.params})
+    placeholders = {p: d.get("default", f"<{p}>") for p, d in spec.params.items()}
+    root = library.build(spec.name, None, placeholders, check_values=False)
     print(
         py_trees.display.unicode_tree(root)
         if "utf" in (sys.stdout.encoding or "").lower()

@@ -24,7 +24,7 @@ from bt_vla.record import DecisionRecord
 from bt_vla.resolve import Resolution, Resolver
 from bt_vla.robot import Robot, load_robot
 from bt_vla.rulebase import RuleBase, load_rules
-from bt_vla.scene import Scene, load_scene
+from bt_vla.scene import Scene, load_scene, scene_from_dict
 from bt_vla.tree_loader import TreeLibrary
 from bt_vla.world import World
 
@@ -47,6 +47,11 @@ class Engine:
 
     def load_scene(self, path: str | Path) -> Scene:
         return load_scene(path, fixed_classes=self.rules.lexicon.fixed_classes)
+
+    def scene_from_dict(self, data: dict, source: str = "<scene>") -> Scene:
+        """Validate a scene you already hold (e.g. straight from perception), with this engine's rule base
+        deciding which classes are fixed when an object does not say."""
+        return scene_from_dict(data, source=source, fixed_classes=self.rules.lexicon.fixed_classes)
 
     def robot_for(self, scene: Scene) -> tuple[Robot, IKSolver]:
         name = self.robot_override or scene.robot_name or DEFAULT_ROBOT
@@ -90,7 +95,7 @@ class Engine:
             run.statuses.append(run_tree(root, ctx, run.trace))
         else:
             for step in resolution.steps:
-                run.tasks.append(step.task)
+                run.tasks.append(step.tree)  # the record names the tree that ran ("move" runs place)
                 root = self.library.instance(step.tree, ctx, step.params)
                 status = run_tree(root, ctx, run.trace)
                 run.statuses.append(status)
@@ -145,7 +150,7 @@ class Engine:
                     plan, final_positions, moved = [], {}, False
                 outcome = "failure" if moved else "not_run"
             else:
-                decision = "complex_task" if len(tasks) > 1 else self.rules.tasks[tasks[0]].kind
+                decision = "complex_task" if len(tasks) > 1 else self.rules.tasks[run.resolution.steps[0].task].kind
                 outcome = "success" if ok else "failure"
                 if ok:
                     ctx.reasons.append(f"{' then '.join(tasks)} completed in {ctx.world.clock.now():.1f} s (simulated)")

@@ -275,7 +275,7 @@ class Grounder:
                 extreme = min(volumes.values()) if end == "smallest" else max(volumes.values())
                 mine = volumes[c.object_id]
                 ratio = min(mine, extreme) / max(mine, extreme, 1e-300)
-                if ratio > 0.87:
+                if ratio > 0.95:  # within 5 % in volume: the same size to the eye
                     parts.append(f"{end} of its kind here")
                 else:
                     score *= 0.4 + 0.4 * ratio

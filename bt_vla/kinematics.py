@@ -86,7 +86,7 @@ class IKSolver:
             error=float(err),
             position_error=position_error,
             iterations=total_iterations,
-            restarts=attempt if err > self.tolerance else used,
+            restarts=attempt - 1 if err > self.tolerance else used,  # restarts actually run
             time_ms=(time.perf_counter() - start) * 1e3,
         )
 

@@ -149,6 +149,101 @@ class RuleBase:
 GUARD_NAMES = ("estop", "workspace", "payload")
 
 
+_ANY = None  # a mapping whose keys are the user's own names (verbs, nouns, colours, ...)
+_SCHEMA: dict[str, Any] = {
+    "lexicon": {
+        **{
+            k: _ANY
+            for k in (
+                "verbs",
+                "nouns",
+                "colors",
+                "prepositions",
+                "quantities",
+                "superlatives",
+                "ordinals",
+                "ordinal_sides",
+            )
+        },
+        **{
+            k: []
+            for k in (
+                "particles",
+                "fixed_classes",
+                "fillers",
+                "user_words",
+                "pronouns",
+                "conjunctions",
+                "negations",
+                "others",
+                "exclusions",
+                "robot_words",
+            )
+        },
+        "sizes": {"*": {"words": [], "end": ""}},
+        "articles": {"definite": [], "indefinite": [], "indefinite_nouns": []},
+    },
+    "tasks": {
+        "tasks": {"*": {"tree": "", "needs": [], "kind": "", "destination_default": ""}},
+        "clarify": {"tree": ""},
+    },
+    "thresholds": {
+        "confidence": {"high": 0, "medium": 0, "low": 0, "weights": {"perception": 0, "language": 0, "grounding": 0}},
+        "language": {"unknown_word_penalty": 0, "repaired_word_penalty": 0},
+        "grounding": {
+            "ambiguity_ratio": 0,
+            "min_score": 0,
+            "noun_scores": {"class": 0, "alias": 0, "category": 0, "generic": 0},
+        },
+    },
+    "safety": {
+        "limits": {
+            "payload_kg": 0,
+            "workspace": {"min": [], "max": []},
+            "collision_clearance_m": 0,
+            "gripper_margin_m": 0,
+            "velocity_scale": 0,
+            "unknown_weight_kg": 0,
+        },
+        "guards": [],
+        "action_timeouts_s": _ANY,
+    },
+    "motion": {
+        "grasp": {
+            k: 0
+            for k in (
+                "approach_m",
+                "lift_m",
+                "finger_depth_m",
+                "place_clearance_m",
+                "handover_standoff_m",
+                "handover_max_reach_m",
+            )
+        },
+        "ik": {k: 0 for k in ("tolerance", "max_iterations", "restarts", "time_budget_ms", "seed")},
+        "execution": {k: 0 for k in ("tick_s", "max_ticks", "gripper_speed_mps")},
+    },
+}
+
+
+def _check_keys(node: Any, schema: Any, path: str) -> None:
+    """Refuse keys the rule base does not read: a misspelt limit must never be silently ignored."""
+    if not isinstance(schema, dict) or not isinstance(node, dict):
+        return
+    if set(schema) == {"*"}:
+        for key, value in node.items():
+            _check_keys(value, schema["*"], f"{path}.{key}")
+        return
+    for key, value in node.items():
+        if key not in schema:
+            import difflib
+
+            close = difflib.get_close_matches(str(key), list(schema), n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else f" (known: {', '.join(schema)})"
+            raise RulesError(f"{where(node, key)}: {path + '.' if path else ''}{key}: unknown key{hint}")
+        _check_keys(value, schema[key], f"{path + '.' if path else ''}{key}")
+
+
 def load_rules(override_dir: str | Path | None = None) -> RuleBase:
     """The default rule base, with ``override_dir``'s files merged over it."""
     raw: dict[str, Any] = {}
@@ -156,6 +251,7 @@ def load_rules(override_dir: str | Path | None = None) -> RuleBase:
     for name in RULE_FILES:
         path = rules_dir() / f"{name}.yaml"
         raw[name] = _read(path)
+        _check_keys(raw[name], _SCHEMA[name], "")
         sources.append(str(path))
     if override_dir is not None:
         directory = Path(override_dir)
@@ -165,7 +261,9 @@ def load_rules(override_dir: str | Path | None = None) -> RuleBase:
         for path in found:
             if path.stem not in RULE_FILES:
                 raise RulesError(f"{path}: not a rule file; expected one of {_file_list()}")
-            raw[path.stem] = _merge(raw[path.stem], _read(path))
+            override = _read(path)
+            _check_keys(override, _SCHEMA[path.stem], "")
+            raw[path.stem] = _merge(raw[path.stem], override)
             sources.append(str(path))
         if not found:
             raise RulesError(f"{directory}: holds no rule files; expected some of {_file_list()}")

@@ -35,6 +35,7 @@ _OBJECT_KEYS = {
     "fixed",
 }
 _ROBOT_KEYS = {"name", "base"}
+RESERVED_IDS = {"user": "scene's user point", "robot": "robot itself"}
 
 
 @dataclass(frozen=True)
@@ -211,6 +212,8 @@ def _object(v: _Validator, o: Any, where: str, fixed_classes: set[str]) -> Scene
     oid = o["id"]
     if not isinstance(oid, str) or not oid.strip():
         v.fail(f"{where}.id", "must be a non-empty string")
+    if oid.strip() in RESERVED_IDS:
+        v.fail(f"{where}.id", f"{oid.strip()!r} is reserved (it names the {RESERVED_IDS[oid.strip()]})")
     cls = o["class"]
     if not isinstance(cls, str) or not cls.strip():
         v.fail(f"{where}.class", "must be a non-empty string")

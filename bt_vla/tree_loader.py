@@ -235,19 +235,17 @@ class _Checker:
 
     def failsafe(self, root: NodeDecl) -> None:
         message = (
-            "tree has no fail-safe fallback: its root must be a `fallback` whose last child is a "
-            "`safety` decorator over a safe action (hold_position or retreat)"
+            "tree has no fail-safe fallback: its root must be a `fallback` whose last child is a `safety` "
+            "decorator over safe actions only (hold_position, retreat), the last of them hold_position"
         )
         if root.type != "fallback" or not root.children:
             self.err(root.line, message)
             return
         last = root.children[-1]
         leaves = list(_leaves(last))
-        if (
-            last.type != "safety"
-            or not leaves
-            or not all((s := lookup(leaf.type)) is not None and s.kind == "safe_action" for leaf in leaves)
-        ):
+        safe = all((s := lookup(leaf.type)) is not None and s.kind == "safe_action" for leaf in leaves)
+        # hold_position ends the branch in FAILURE, so the fail-safe never reports the task as done
+        if last.type != "safety" or not leaves or not safe or leaves[-1].type != "hold_position":
             self.err(last.line, message)
 
 
@@ -358,13 +356,17 @@ class TreeLibrary:
                 results[str(path)] = exc.problems
         return results
 
-    def build(self, name: str, ctx: Any, params: dict[str, Any]) -> py_trees.behaviour.Behaviour:
+    def build(
+        self, name: str, ctx: Any, params: dict[str, Any], check_values: bool = True
+    ) -> py_trees.behaviour.Behaviour:
+        """A fresh py_trees tree. ``check_values=False`` skips checking resolved ``$param`` values, for
+        display with placeholder parameters."""
         spec = self.get(name)
         missing = [p for p, d in spec.params.items() if d.get("required") and p not in params]
         if missing:
             raise TreeLoadError([f"{spec.source}: tree '{name}' needs parameter(s) {', '.join(missing)}"])
         values = {p: params.get(p, d.get("default")) for p, d in spec.params.items()}
-        root = self._build(spec, spec.root, ctx, values, prefix=name, names=set())
+        root = self._build(spec, spec.root, ctx, values, prefix=name, names=set(), check=check_values)
         root.name = name if spec.root.name is None else spec.root.name
         return root
 
@@ -388,14 +390,21 @@ class TreeLibrary:
         return root
 
     def _build(
-        self, spec: TreeSpec, decl: NodeDecl, ctx: Any, values: dict[str, Any], prefix: str, names: set[str]
+        self,
+        spec: TreeSpec,
+        decl: NodeDecl,
+        ctx: Any,
+        values: dict[str, Any],
+        prefix: str,
+        names: set[str],
+        check: bool = True,
     ) -> py_trees.behaviour.Behaviour:
         def resolve(v: Any) -> Any:
             return values.get(v[1:]) if isinstance(v, str) and v.startswith("$") else v
 
         args = {k: resolve(v) for k, v in decl.args.items()}
         spec_ = lookup(decl.type)
-        if spec_ is not None:
+        if spec_ is not None and check:
             for key, raw in decl.args.items():
                 param = spec_.params.get(key)
                 if param is None or not (isinstance(raw, str) and raw.startswith("$")) or args[key] is None:
@@ -407,7 +416,7 @@ class TreeLibrary:
             sub = self.get(args["tree"])
             sub_values = {k: resolve(v) for k, v in decl.args["params"].items()}
             sub_values = {p: sub_values.get(p, d.get("default")) for p, d in sub.params.items()}
-            node = self._build(sub, sub.root, ctx, sub_values, prefix=f"{prefix}/{sub.name}", names=set())
+            node = self._build(sub, sub.root, ctx, sub_values, prefix=f"{prefix}/{sub.name}", names=set(), check=check)
             node.name = decl.name or sub.name
             return node
         name = decl.name or _label(decl.type, args)
@@ -416,7 +425,7 @@ class TreeLibrary:
             unique, n = f"{name}#{n}", n + 1
         names.add(unique)
         assert spec_ is not None
-        children = [self._build(spec, c, ctx, values, prefix, names) for c in decl.children]
+        children = [self._build(spec, c, ctx, values, prefix, names, check) for c in decl.children]
         if spec_.kind == "composite":
             node = _composite(decl.type, unique, args, children)
         elif spec_.kind == "decorator":

@@ -152,3 +152,10 @@ def test_nodes_lists_the_registry():
 def test_cli_runs_from_another_directory(tmp_path):
     proc = run_cli("run", "pick up the red cup", "--scene", str(ROOT / "scenes" / "kitchen.yaml"), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
+
+
+@pytest.mark.parametrize("name", ["pick_up", "place", "bring", "clarify"])
+def test_show_every_bundled_tree(name):
+    proc = run_cli("show", name)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith(f"{name}: ") and "hold_position" in proc.stdout

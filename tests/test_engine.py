@@ -294,3 +294,26 @@ def test_two_objects_for_one_destination_are_set_side_by_side(engine, kitchen):
     for cup in (red, blue):
         assert abs(cup[0] - tray.position[0]) <= tray.size[0] / 2 and abs(cup[1] - tray.position[1]) <= tray.size[1] / 2
     assert np.linalg.norm(red[:2] - blue[:2]) >= 0.07 + engine.rules.safety.collision_clearance_m - 1e-9
+
+
+def test_task_names_the_tree_that_ran(engine, kitchen):
+    r = engine.run("move the blue cup onto the tray", kitchen)
+    assert r.task == "place" and r.outcome == "success"
+
+
+def test_a_question_is_still_asked_under_estop(engine):
+    s = cup_scene(
+        {"id": "c2", "class": "cup", "position": [0.45, -0.2, 0.05], "size": [0.07, 0.07, 0.1], "confidence": 0.95},
+        estop=True,
+    )
+    r = engine.run("pick up the cup", s)
+    assert r.decision == "request_clarification" and r.question.startswith("Which cup")
+    assert engine.run("pick up a cup", s).decision == "safety_error"
+
+
+def test_unreachable_reports_the_restarts_actually_run(engine):
+    s = cup_scene(position=[0.3, 0.0, 0.9])  # in reach by distance, but no top grasp solves up there
+    r = engine.run("pick up the cup", s)
+    detail = r.safety[-1]["detail"]
+    assert r.decision == "safety_error", detail
+    assert f"after {engine.rules.motion.ik_restarts} restarts" in detail

@@ -78,3 +78,23 @@ def test_bad_override_is_refused_with_file_and_line(tmp_path, name, text, messag
 def test_override_dir_must_exist(tmp_path):
     with pytest.raises(RulesError, match="must be a folder"):
         load_rules(tmp_path / "missing")
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "message"),
+    [
+        (
+            "safety.yaml",
+            "limits:\n  payload: 0.1\n",
+            "safety.yaml:2: limits.payload: unknown key (did you mean 'payload_kg'?)",
+        ),
+        ("safety.yaml", "limitz: {}\n", "safety.yaml:1: limitz: unknown key (did you mean 'limits'?)"),
+        ("lexicon.yaml", "verbz: {pick_up: [snatch]}\n", "verbz: unknown key (did you mean 'verbs'?)"),
+        ("tasks.yaml", "tasks: {pick_up: {tre: pick_up}}\n", "tasks.pick_up.tre: unknown key (did you mean 'tree'?)"),
+    ],
+)
+def test_unknown_rule_keys_are_refused(tmp_path, name, text, message):
+    (tmp_path / name).write_text(text)
+    with pytest.raises(RulesError) as err:
+        load_rules(tmp_path)
+    assert message in str(err.value)

@@ -121,3 +121,14 @@ def test_nested_nan_and_absurd_numbers_are_refused():
         scene_from_dict({"objects": [_obj(attributes={"temps": [1.0, float("nan")]})]})
     with pytest.raises(SceneError, match=r"objects\[0\]\.position: must be 3 finite numbers"):
         scene_from_dict({"objects": [_obj(position=[10**400, 0, 0])]})
+
+
+def test_reserved_ids_are_refused():
+    with pytest.raises(SceneError, match=r"objects\[0\]\.id: 'user' is reserved"):
+        scene_from_dict({"objects": [_obj(id="user")]})
+
+
+def test_engine_scene_from_dict_uses_the_rule_base_for_fixed_classes(engine):
+    scene = engine.scene_from_dict({"objects": [_obj(id="t", **{"class": "tray"})]})
+    assert scene.get("t").fixed
+    assert engine.run("pick up the tray", scene).decision == "safety_error"

@@ -204,3 +204,15 @@ def test_a_param_reference_of_the_wrong_type_is_refused_at_build(tmp_path):
     with pytest.raises(TreeLoadError) as err:
         library.build("t", None, {"target": "red_cup"})
     assert err.value.problems == [f"{path}:11: 'timeout.seconds' = $target must be a float, got 'red_cup'"]
+
+
+def test_failsafe_must_end_in_hold_position(tmp_path):
+    retreat_only = tree("t", "- confidence: {}\n").replace("hold_position: {}", "retreat: {distance: 0.05}")
+    path = write(tmp_path, "t", retreat_only)
+    assert any("the last of them hold_position" in p for p in problems(path))
+    both = tree("u", "- confidence: {}\n").replace(
+        "hold_position: {}",
+        "sequence:\n                memory: true\n                children: [retreat: {}, hold_position: {}]",
+    )
+    path = write(tmp_path, "u", both)
+    assert TreeLibrary(tmp_path).get("u").name == "u"  # back off, then hold: accepted

@@ -222,6 +222,7 @@ class Retreat(Action):
     "hold_position",
     "safe_action",
     {},
+    moves=False,
     doc="Stop and hold still. Ends its branch in FAILURE, so a fail-safe never hides that the task did not complete.",
 )
 class HoldPosition(Leaf):
@@ -242,7 +243,8 @@ class HoldPosition(Leaf):
     "ask",
     "action",
     {"question": Param("str", required=True, doc="the question for the person")},
-    doc="Ask the person a question instead of acting.",
+    moves=False,
+    doc="Ask the person a question instead of acting (allowed even under e-stop: it moves nothing).",
 )
 class Ask(Leaf):
     def step(self) -> Status:

@@ -35,8 +35,10 @@ class Safety(py_trees.decorators.Decorator):
         self.ctx = ctx
         self.guards = params.get("guards")
         self.path = name
+        # a branch that cannot move the robot (hold still, ask a question) is never blocked: stopping
+        # and talking stay possible under an e-stop and after a violation
         self.always_allowed = all(
-            not (spec := lookup(getattr(node, "node_type", ""))) or (spec.kind == "safe_action" and not spec.moves)
+            (spec := lookup(getattr(node, "node_type", ""))) is not None and not spec.moves
             for node in child.iterate()
             if not node.children
         )

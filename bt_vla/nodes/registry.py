@@ -32,7 +32,7 @@ class NodeSpec:
     cls: type | None
     params: dict[str, Param] = field(default_factory=dict)
     doc: str = ""
-    moves: bool = False  # does it move the robot? (safe actions that don't, always may run)
+    moves: bool = False  # can it move the robot? Nodes that cannot (hold_position, ask) may always run
 
     @property
     def is_action(self) -> bool:
@@ -43,13 +43,16 @@ REGISTRY: dict[str, NodeSpec] = {}
 
 
 def register(
-    name: str, kind: str, params: dict[str, Param] | None = None, doc: str = "", moves: bool = False
+    name: str, kind: str, params: dict[str, Param] | None = None, doc: str = "", moves: bool | None = None
 ) -> Callable[[type], type]:
+    """Register a node type. ``moves`` says whether it can move the robot; it defaults to True for
+    actions (so a new action is guarded unless it says otherwise) and False for everything else."""
     if kind not in KINDS:
         raise ValueError(f"unknown node kind {kind!r}")
+    moving = moves if moves is not None else kind in ("action", "safe_action")
 
     def decorate(cls: type) -> type:
-        REGISTRY[name] = NodeSpec(name, kind, cls, dict(params or {}), doc or (cls.__doc__ or "").strip(), moves)
+        REGISTRY[name] = NodeSpec(name, kind, cls, dict(params or {}), doc or (cls.__doc__ or "").strip(), moving)
         cls.node_type = name
         return cls
 
