@@ -187,7 +187,7 @@ class Grounder:
             note = f"I can see only {len(fitting)} {noun}{'s' if len(fitting) != 1 else ''}, not {ref.count}."
             return Grounding(ref, "none", None, tuple(fitting), (), 0.0, note=note)
         if ref.count is not None and len(fitting) > ref.count:
-            if not ref.indefinite:
+            if ref.definite:  # "the two cups" / "both cups" with three in view: which two?
                 return Grounding(ref, "ambiguous", None, tuple(fitting), left_to_right, fitting[0].score * 0.5)
             best = tuple(c.object_id for c in fitting[: ref.count])
             chosen = tuple(i for i in left_to_right if i in best)
@@ -226,6 +226,8 @@ class Grounder:
                 parts.append(detail)
                 if not holds:
                     score = 0.0
+                elif ref.relation.kind == "near":
+                    score *= self._nearness(obj, ref.relation, objects)
             candidates.append(Candidate(obj.id, score, ", ".join(parts)))
         if ref.sizes:
             candidates = self._apply_sizes(ref, candidates, {o.id: o for o in objects})
@@ -284,6 +286,17 @@ class Grounder:
         return out
 
     # -- relations -----------------------------------------------------------------------------
+    def _nearness(self, obj: SceneObject, relation: Relation, objects: list[SceneObject]) -> float:
+        """1 when touching the anchor, falling to 0 at the 'near' distance: the closest fits best."""
+        anchors = [
+            c
+            for c in self.score_all(relation.reference, [o for o in objects if o.id != obj.id])
+            if c.score >= self.t.min_score
+        ]
+        by_id = {o.id: o for o in objects}
+        gaps = [_gap(obj, by_id[a.object_id]) for a in anchors]
+        return max(0.05, 1.0 - min(gaps, default=_NEAR_M) / _NEAR_M)
+
     def relation_holds(self, obj: SceneObject, relation: Relation, objects: list[SceneObject]) -> tuple[bool, str]:
         others = [o for o in objects if o.id != obj.id]
         anchors = [c for c in self.score_all(relation.reference, others) if c.score >= self.t.min_score]
@@ -314,8 +327,7 @@ def _relation(a: SceneObject, b: SceneObject, kind: str) -> bool:
     if kind == "under":
         return overlap_xy and a.top <= b.bottom + _ON_TOLERANCE_M
     if kind == "near":
-        gap = np.maximum(np.abs(pa - pb) - (sa + sb) / 2, 0)
-        return float(np.linalg.norm(gap)) <= _NEAR_M
+        return _gap(a, b) <= _NEAR_M
     if kind == "left_of":
         return pa[1] > pb[1]
     if kind == "right_of":
@@ -325,6 +337,12 @@ def _relation(a: SceneObject, b: SceneObject, kind: str) -> bool:
     if kind == "behind":
         return pa[0] > pb[0]
     return False
+
+
+def _gap(a: SceneObject, b: SceneObject) -> float:
+    """Distance between two boxes (0 when they touch)."""
+    delta = np.abs(np.array(a.position) - np.array(b.position)) - (np.array(a.size) + np.array(b.size)) / 2
+    return float(np.linalg.norm(np.maximum(delta, 0.0)))
 
 
 def _between(obj: SceneObject, a: SceneObject, b: SceneObject) -> bool:

@@ -191,6 +191,9 @@ class _Parser:
         i = 0
         while i < len(tokens):
             joint = 1 if tokens[i] == "," else (m[1] if (m := _match(tokens, i, self.conjunctions)) else 0)
+            prep = _match(tokens, i, self.lex.prepositions)
+            if joint and prep and prep[1] > joint:
+                joint = 0  # "next to" is a relation, not "next" joining two objects
             if joint and parts[-1]:
                 parts.append([])
                 i += joint
@@ -305,6 +308,8 @@ class _Parser:
             nth = _match(tokens, j, self.lex.ordinals) if not nouns else None
             if quantity and (not noun or quantity[1] >= noun[1]):
                 plural, count = True, (quantity[0] if quantity[0] > 0 else None)  # 0 = all
+                if any(t in self.lex.definite for t in tokens[j : j + quantity[1]]):
+                    definite = True  # "both" names a known pair
                 j += quantity[1]
                 continue
             if nth and (not noun or nth[1] >= noun[1]):

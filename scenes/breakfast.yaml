@@ -12,14 +12,14 @@ objects:
      position: [0.40, 0.30, 0.05], size: [0.07, 0.07, 0.10], confidence: 0.95, weight: 0.3,
      attributes: {material: ceramic, contents: coffee, caffeinated: true, hot: true}}
   - {id: glass_cup, class: cup, aliases: [glass], categories: [container, dishware], color: white,
-     position: [0.45, 0.05, 0.045], size: [0.06, 0.06, 0.09], confidence: 0.9, weight: 0.2,
+     position: [0.40, 0.05, 0.045], size: [0.06, 0.06, 0.09], confidence: 0.9, weight: 0.2,
      attributes: {material: glass, contents: water}}
   - {id: small_cup, class: cup, categories: [container, dishware], color: blue,
      position: [0.50, -0.20, 0.03], size: [0.05, 0.05, 0.06], confidence: 0.93, weight: 0.1,
      attributes: {material: plastic}}
   - {id: apple, class: apple, categories: [fruit, food, snack], color: red, position: [0.35, -0.05, 0.04],
      size: [0.07, 0.07, 0.08], confidence: 0.94, weight: 0.2, attributes: {healthy: true}}
-  - {id: banana, class: banana, categories: [fruit, food, snack], color: yellow, position: [0.30, 0.15, 0.02],
+  - {id: banana, class: banana, categories: [fruit, food, snack], color: yellow, position: [0.25, 0.18, 0.02],
      size: [0.06, 0.18, 0.04], confidence: 0.91, weight: 0.15, attributes: {healthy: true}}
   - {id: orange, class: orange, categories: [fruit, food, snack], color: orange, position: [0.55, 0.20, 0.04],
      size: [0.075, 0.075, 0.075], confidence: 0.92, weight: 0.2, attributes: {healthy: true}}

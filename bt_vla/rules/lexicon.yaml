@@ -72,7 +72,7 @@ prepositions:
   behind: [behind, in back of]
 
 articles:
-  definite: [the, that, this, those, these, my, your]
+  definite: [the, that, this, those, these, my, your, both]
   indefinite: [a, an, some, any, another]
   # nouns that are indefinite by themselves: "pick up something" takes any fitting object
   indefinite_nouns: [something, anything]
