@@ -98,7 +98,8 @@ class _Parser:
                         if tokens[j] == "," or tokens[j] in self.lex.fillers
                         else _match(tokens, j, self.conjunctions)[1]
                     )
-                if j < len(tokens) and _match(tokens, j, self.lex.verbs) and current:
+                has_verb = any(_match(current, k, self.lex.verbs) for k in range(len(current)))
+                if j < len(tokens) and _match(tokens, j, self.lex.verbs) and has_verb:
                     steps.append(current)
                     current = []
                     i = j
@@ -152,20 +153,23 @@ class _Parser:
         rule = self.rules.tasks.get(task)
         takes_destination = rule is not None and ("destination" in rule.needs or rule.destination_default is not None)
         target_tokens, dest_tokens, placement = rest, None, None
-        if takes_destination:
+        if takes_destination and not (destination is not None and destination.user):
             for k in range(len(rest)):
                 prep = _match(rest, k, self.lex.prepositions)
                 sup = _match(rest, k, self.lex.superlatives) or _match(rest, k, self.lex.ordinal_sides)
                 if prep and not (sup and sup[1] > prep[1]):
                     target_tokens, dest_tokens, placement = rest[:k], rest[k + prep[1] :], prep[0]
                     break
+        more_targets: list[list[str]] = []
         if dest_tokens is not None:
+            # "put the red cup on the tray and then the blue cup": objects named after the destination
+            dest_tokens, *more_targets = self._split_objects(dest_tokens)
             dest, d_unknown = self.noun_phrase(dest_tokens, allow_relation=True)
             unknown += d_unknown
             if dest is not None:
                 destination = dest
         intents = []
-        for part in self._split_objects(target_tokens):
+        for part in [*self._split_objects(target_tokens), *more_targets]:
             target, t_unknown = self.noun_phrase(part, allow_relation=not takes_destination)
             intents.append(
                 Intent(
@@ -300,12 +304,17 @@ class _Parser:
         count: int | None = None
         ordinal: int | None = None
         other = False
+        one_of = False
         j = 0
         while j < len(tokens):
             tok = tokens[j]
             noun = _match(tokens, j, self.nouns)
             quantity = _match(tokens, j, self.lex.quantities) if not nouns else None
             nth = _match(tokens, j, self.lex.ordinals) if not nouns else None
+            if quantity and (not noun or quantity[1] >= noun[1]) and quantity[0] == 1:
+                one_of = True  # "one of the cups": any single one of them
+                j += quantity[1]
+                continue
             if quantity and (not noun or quantity[1] >= noun[1]):
                 plural, count = True, (quantity[0] if quantity[0] > 0 else None)  # 0 = all
                 if any(t in self.lex.definite for t in tokens[j : j + quantity[1]]):
@@ -356,8 +365,8 @@ class _Parser:
             noun = noun_word = unknown[-1]
         else:
             noun, noun_word = None, None
-        if plural and count is None and definite is False:
-            count = None  # "some cups": any of them, all that fit
+        if one_of:
+            plural, count, definite = False, None, False
         return (
             Reference(
                 text=text,

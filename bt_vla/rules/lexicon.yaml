@@ -97,6 +97,7 @@ conjunctions: [and then, after that, then, and, afterwards, next]
 # "both cups", "two cups", "all the cups": how many objects the step is about
 quantities:
   all: [all, every, each]
+  "1": [one of, any of, either of, any one of]
   "2": [two, both, pair of]
   "3": [three]
   "4": [four]
