@@ -27,6 +27,7 @@ examples:
   bt-vla run "pick up the red cup" --scene scenes/kitchen.yaml
   bt-vla run "put the red cup on the tray" --scene kitchen --json
   bt-vla parse "could you please pick up the small cup"
+  bt-vla chat --scene two_red_cups --history chat.jsonl
   bt-vla check trees/
   bt-vla show trees/pick_up.yaml
 """
@@ -66,6 +67,22 @@ def _parser() -> argparse.ArgumentParser:
     parse.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
     parse.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
+    chat = sub.add_parser(
+        "chat",
+        help="talk to the robot: instructions and answers to its questions, one per line",
+        description="An interactive session against one scene (also reads piped input line by line). The scene "
+        "state carries over between turns; answer the robot's questions with 'the left one', 'the red one', "
+        "'the second', or 'never mind'. End with Ctrl-D (or 'quit').",
+    )
+    chat.add_argument("--scene", required=True, help="scene file or bundled scene name")
+    chat.add_argument("--robot", help="robot config name or path")
+    chat.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
+    chat.add_argument("--trees", metavar="DIR", help="folder of behaviour trees")
+    chat.add_argument("--history", metavar="FILE", help="append every turn (with the memory) to this JSON-lines file")
+    chat.add_argument("--resume", metavar="FILE", help="continue the conversation recorded in this history file")
+    chat.add_argument("--json", action="store_true", help="print each turn as a JSON line instead of text")
+    chat.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
     check = sub.add_parser("check", help="validate behaviour-tree files before running them")
     check.add_argument("paths", nargs="*", help="tree files or folders (default: the bundled trees/)")
     check.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
@@ -92,7 +109,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return EXIT_BAD_INPUT
     try:
-        return {"run": _run, "parse": _parse, "check": _check, "show": _show, "nodes": _nodes}[args.command](args)
+        commands = {"run": _run, "chat": _chat, "parse": _parse, "check": _check, "show": _show, "nodes": _nodes}
+        return commands[args.command](args)
     except BtVlaError as exc:
         print(f"bt-vla: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -133,6 +151,40 @@ def _run(args: argparse.Namespace) -> int:
     except BrokenPipeError:  # the reader (head, a closed pipe) left early: not our error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return record.exit_code
+
+
+def _chat(args: argparse.Namespace) -> int:
+    from bt_vla.dialogue import Session
+    from bt_vla.engine import Engine
+
+    engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot)
+    scene = engine.load_scene(_scene_path(args.scene))
+    history = Path(args.history) if args.history else None
+    if args.resume:
+        session = Session.resume(engine, scene, Path(args.resume), history)
+        print(f"bt-vla: resumed after turn {session.turn} from {args.resume}", file=sys.stderr)
+    else:
+        session = Session(engine, scene, history=history)
+    interactive = sys.stdin.isatty()
+    if interactive:
+        print("Talk to the robot (Ctrl-D or 'quit' to end).", file=sys.stderr)
+    while True:
+        if interactive:
+            print("you> ", end="", flush=True)
+        line = sys.stdin.readline()
+        if not line or line.strip().lower() in ("quit", "exit", "bye"):
+            break
+        if not line.strip():
+            continue
+        turn = session.say(line)
+        if args.json:
+            entry = {"said": turn.said, "reply": turn.reply}
+            if turn.record is not None:
+                entry["record"] = turn.record.to_dict()
+            print(json.dumps(entry), flush=True)
+        else:
+            print(f"robot> {turn.reply}", flush=True)
+    return 0
 
 
 def _parse(args: argparse.Namespace) -> int:

@@ -10,6 +10,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import py_trees
 from py_trees.common import Status
 
@@ -19,6 +20,7 @@ from bt_vla.context import RunContext
 from bt_vla.executor import run_tree
 from bt_vla.intent import ParsedInstruction
 from bt_vla.kinematics import IKSolver
+from bt_vla.memory import Memory, Pending
 from bt_vla.parser import parse, scene_vocabulary
 from bt_vla.record import DecisionRecord
 from bt_vla.resolve import Resolution, Resolver
@@ -26,7 +28,7 @@ from bt_vla.robot import Robot, load_robot
 from bt_vla.rulebase import RuleBase, load_rules
 from bt_vla.scene import Scene, load_scene, scene_from_dict
 from bt_vla.tree_loader import TreeLibrary
-from bt_vla.world import World
+from bt_vla.world import Held, World
 
 DEFAULT_ROBOT = "panda"
 
@@ -63,7 +65,9 @@ class Engine:
             self._robots[key] = (robot, solver)
         return self._robots[key]
 
-    def run(self, instruction: str, scene: Scene) -> DecisionRecord:
+    def run(self, instruction: str, scene: Scene, memory: Memory | None = None) -> DecisionRecord:
+        """Decide and run one instruction. With ``memory`` (a conversation), start from the state it
+        remembers and update it; without, start from the scene as perceived."""
         py_trees.blackboard.Blackboard.clear()  # nothing of ours lives there; clear anyone else's too
         timing: dict[str, float] = {}
         t_model = time.perf_counter()
@@ -76,7 +80,9 @@ class Engine:
         timing["parse"] = (t1 - t0) * 1e3
 
         world = World.start(scene, robot, SimClock(self.rules.motion.tick_s))
-        resolution = self.resolver.resolve(parsed, scene, world.objects)
+        if memory is not None:
+            _restore(world, memory)
+        resolution = self.resolver.resolve(parsed, scene, world.objects, memory)
         t2 = time.perf_counter()
         timing["ground"] = (t2 - t1) * 1e3
 
@@ -105,7 +111,10 @@ class Engine:
         timing["ik"] = ctx.ik_ms
         timing["tree"] = (t3 - t2) * 1e3
         timing["total"] = (t3 - t0) * 1e3
-        return self._record(run, timing)
+        record = self._record(run, timing)
+        if memory is not None:
+            _remember(memory, run, record)
+        return record
 
     def _confidence(self, language: float, resolution: Resolution, world: World) -> Confidence:
         ids = [i for s in resolution.steps for i in (s.target, s.destination) if i and i != "user"]
@@ -201,6 +210,42 @@ class _Run:
     tasks: list[str] = field(default_factory=list)
     statuses: list[Status] = field(default_factory=list)
     trace: list[dict] = field(default_factory=list)
+
+
+def _restore(world: World, memory: Memory) -> None:
+    """Put the world where the conversation left it."""
+    world.objects = memory.objects_now(world.objects)
+    q = memory.q_array()
+    if q is not None and q.shape == world.q.shape:
+        world.q = q
+    if memory.held and memory.held in world.objects and memory.held_offset is not None:
+        world.held = Held(memory.held, np.array(memory.held_offset, dtype=float))
+
+
+def _remember(memory: Memory, run: _Run, record: DecisionRecord) -> None:
+    """What the next turn needs: the new state if the robot moved, the referents, the open question."""
+    world = run.ctx.world
+    memory.overrides = {}
+    if record.outcome in ("success", "failure"):
+        for oid in world.moved:
+            memory.origins.setdefault(
+                oid, run.scene.get(oid).position if oid in run.scene.ids else world.objects[oid].position
+            )
+            memory.positions[oid] = tuple(float(v) for v in world.objects[oid].position)
+        memory.q = [float(v) for v in world.q]
+        memory.held = world.held.object_id if world.held else None
+        memory.held_offset = [float(v) for v in world.held.offset_in_hand] if world.held else None
+    if record.targets:
+        memory.recent = tuple(record.targets)
+        memory.last_noun = world.objects[record.targets[-1]].cls if record.targets[-1] in world.objects else None
+        memory.last_task = run.resolution.steps[len(run.tasks) - 1].task if run.tasks else memory.last_task
+        memory.last_destination = record.destination if record.destination != "user" else None
+    ambiguous = [g for g in run.resolution.groundings if g.status == "ambiguous"]
+    if record.decision == "request_clarification" and ambiguous:
+        ref = ambiguous[-1].reference
+        memory.pending = Pending(run.instruction, ref.text, ref.noun, tuple(record.candidates))
+    else:
+        memory.pending = None
 
 
 def _low_confidence_question(instruction: str, confidence: Confidence, resolution: Resolution, world: World) -> str:

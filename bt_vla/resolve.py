@@ -11,6 +11,7 @@ from dataclasses import dataclass, field, replace
 
 from bt_vla.grounding import Grounder, Grounding, describe_candidates, join_or
 from bt_vla.intent import Intent, ParsedInstruction, Reference
+from bt_vla.memory import Memory
 from bt_vla.rulebase import RuleBase
 from bt_vla.scene import Scene, SceneObject
 
@@ -56,10 +57,26 @@ class Resolver:
         self.rules = rules
         self.grounder = Grounder(rules.lexicon, rules.thresholds)
 
-    def resolve(self, parsed: ParsedInstruction, scene: Scene, objects: dict[str, SceneObject]) -> Resolution:
+    def resolve(
+        self,
+        parsed: ParsedInstruction,
+        scene: Scene,
+        objects: dict[str, SceneObject],
+        memory: Memory | None = None,
+    ) -> Resolution:
         res = Resolution()
-        previous: tuple[str, ...] = ()  # the objects the last step was about ("it", "them", "the other")
+        self.memory = memory or Memory()
+        previous: tuple[str, ...] = self.memory.recent  # the objects just talked about ("it", "the other")
         for intent in parsed.steps:
+            if intent.task is None and intent.target is not None and self.memory.last_task and not intent.unknown_words:
+                # "now the other one": the same task again, for another object
+                last = self.rules.tasks.get(self.memory.last_task)
+                verb = self.memory.last_task.replace("_", " ")
+                destination = None
+                if last is not None and self.memory.last_destination and "destination" in last.needs:
+                    destination = Reference(text="there", definite=True)
+                intent = replace(intent, task=self.memory.last_task, verb=verb, destination=destination)
+                res.reasons.append(f"no verb: doing '{verb}' again, as last time")
             steps = self._step(intent, scene, objects, previous, res)
             if steps is None:
                 return res
@@ -187,6 +204,16 @@ class Resolver:
         exclude: str | None,
     ) -> tuple[str, ...] | None:
         """The object ids ``ref`` means (one, or several for a plural), or None after asking."""
+        if ref.text in self.memory.overrides:  # the person answered which one they meant
+            chosen = self.memory.overrides[ref.text]
+            res.reasons.append(f"'{ref.text}' -> {chosen} (your answer)")
+            return (chosen,)
+        if ref.text == "there" and role == "destination" and self.memory.last_destination:
+            return (self.memory.last_destination,)
+        generic = ref.noun is None or ref.noun in self.rules.lexicon.generic_nouns
+        named = ref.pronoun or ref.user or ref.robot
+        if generic and not named and ref.noun_word in (None, "one") and self.memory.last_noun:
+            ref = replace(ref, noun=self.memory.last_noun, noun_word=self.memory.last_noun)  # "the red one"
         if ref.pronoun:
             if not previous:
                 self._ask(res, f"What do you mean by '{ref.text}'?", f"'{ref.text}' refers to nothing said before")

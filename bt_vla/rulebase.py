@@ -48,6 +48,7 @@ class Lexicon:
     others: frozenset[str] = frozenset()
     exclusions: dict[tuple[str, ...], str] = field(default_factory=dict)
     robot_words: frozenset[str] = frozenset()
+    cancel_words: tuple[str, ...] = ()
 
     @property
     def generic_nouns(self) -> frozenset[str]:
@@ -178,6 +179,7 @@ _SCHEMA: dict[str, Any] = {
                 "others",
                 "exclusions",
                 "robot_words",
+                "cancel_words",
             )
         },
         "sizes": {"*": {"words": [], "end": ""}},
@@ -383,6 +385,7 @@ def _lexicon(d: dict) -> Lexicon:
         others=frozenset(_phrases(d, "others")) if "others" in d else frozenset(),
         exclusions={_words(p): "not" for p in _phrases(d, "exclusions")} if "exclusions" in d else {},
         robot_words=frozenset(_phrases(d, "robot_words")) if "robot_words" in d else frozenset(),
+        cancel_words=tuple(_phrases(d, "cancel_words")) if "cancel_words" in d else (),
         indefinite_nouns=frozenset(_phrases(articles, "indefinite_nouns"))
         if "indefinite_nouns" in articles
         else frozenset(),

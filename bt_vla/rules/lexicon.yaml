@@ -134,3 +134,6 @@ exclusions: [except, except for, but not, other than, apart from, not, "that isn
 
 # words that mean the robot itself ("the cup closest to you")
 robot_words: [you, yourself]
+
+# in a conversation: drop the robot's open question
+cancel_words: [never mind, nevermind, cancel, forget it, forget about it, nothing, stop asking]
