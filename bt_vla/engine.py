@@ -220,6 +220,7 @@ def _restore(world: World, memory: Memory) -> None:
         world.q = q
     if memory.held and memory.held in world.objects and memory.held_offset is not None:
         world.held = Held(memory.held, np.array(memory.held_offset, dtype=float))
+        world.moved.append(memory.held)  # it moves with the hand in this run
 
 
 def _remember(memory: Memory, run: _Run, record: DecisionRecord) -> None:

@@ -310,7 +310,12 @@ class Grounder:
                     if a.object_id != b.object_id and _between(obj, by_id[a.object_id], by_id[b.object_id]):
                         return True, f"between {a.object_id} and {b.object_id}"
             return False, f"not between {relation.reference.describe()} and {relation.second.describe()}"
+        support = _support_of(obj, {o.id: o for o in objects}) if relation.kind == "on" else None
         for anchor in sorted(anchors, key=lambda c: -c.score):
+            if relation.kind == "on":  # on what directly carries it, not on the table under the tray
+                if support is not None and support.id == anchor.object_id:
+                    return True, f"on {anchor.object_id}"
+                continue
             if _relation(obj, by_id[anchor.object_id], relation.kind):
                 return True, f"{relation.kind.replace('_', ' ')} {anchor.object_id}"
         return False, f"not {relation.kind.replace('_', ' ')} {relation.reference.describe()}"
@@ -358,33 +363,70 @@ def _between(obj: SceneObject, a: SceneObject, b: SceneObject) -> bool:
 
 
 def describe_candidates(ids: tuple[str, ...], objects: dict[str, SceneObject]) -> list[str]:
-    """Phrases that tell the candidates apart: by label if that suffices, else by position."""
+    """Phrases that tell the candidates apart, naming the attribute that differs: colour (by label), then
+    size, then what they stand on, then side; coordinates only when nothing else does."""
     objs = [objects[i] for i in ids]
     labels = [o.label() for o in objs]
     if len(set(labels)) == len(labels):
         return [f"the {label}" for label in labels]
+    for describe in (_by_size, _by_support, _by_side):
+        phrases = describe(objs, labels, objects)
+        if phrases is not None and len(set(phrases)) == len(phrases):
+            return phrases
+    return [f"the {o.label()} at ({o.position[0]:.2f}, {o.position[1]:.2f})" for o in objs]
+
+
+def _by_size(objs: list[SceneObject], labels: list[str], objects: dict[str, SceneObject]) -> list[str] | None:
+    volumes = [o.volume for o in objs]
+    if len(objs) != 2 or min(volumes) > 0.8 * max(volumes):
+        return None
+    return [
+        f"the {'small' if o.volume == min(volumes) else 'big'} {label}" for o, label in zip(objs, labels, strict=True)
+    ]
+
+
+def _by_support(objs: list[SceneObject], labels: list[str], objects: dict[str, SceneObject]) -> list[str] | None:
+    supports = [_support_of(o, objects) for o in objs]
+    if any(s is None for s in supports):
+        return None
+    return [f"the {label} on the {s.label() if s else ''}" for label, s in zip(labels, supports, strict=True)]
+
+
+def _support_of(obj: SceneObject, objects: dict[str, SceneObject]) -> SceneObject | None:
+    below = [
+        o
+        for o in objects.values()
+        if o.id != obj.id
+        and abs(obj.bottom - o.top) <= _ON_TOLERANCE_M
+        and abs(obj.position[0] - o.position[0]) <= o.size[0] / 2
+        and abs(obj.position[1] - o.position[1]) <= o.size[1] / 2
+    ]
+    return max(below, key=lambda o: o.top) if below else None
+
+
+def _by_side(objs: list[SceneObject], labels: list[str], objects: dict[str, SceneObject]) -> list[str] | None:
     ys = [o.position[1] for o in objs]
     xs = [o.position[0] for o in objs]
     spread_y, spread_x = max(ys) - min(ys), max(xs) - min(xs)
     phrases = []
     for o, label in zip(objs, labels, strict=True):
         if spread_y >= spread_x:
-            if o.position[1] == max(ys):
-                where = "on the left"
-            elif o.position[1] == min(ys):
-                where = "on the right"
-            else:
-                where = "in the middle"
+            where = (
+                "on the left"
+                if o.position[1] == max(ys)
+                else "on the right"
+                if o.position[1] == min(ys)
+                else "in the middle"
+            )
         else:
-            if o.position[0] == min(xs):
-                where = "at the front"
-            elif o.position[0] == max(xs):
-                where = "at the back"
-            else:
-                where = "in the middle"
+            where = (
+                "at the front"
+                if o.position[0] == min(xs)
+                else "at the back"
+                if o.position[0] == max(xs)
+                else "in the middle"
+            )
         phrases.append(f"the {label} {where}")
-    if len(set(phrases)) < len(phrases):
-        phrases = [f"the {o.label()} at ({o.position[0]:.2f}, {o.position[1]:.2f})" for o in objs]
     return phrases
 
 
