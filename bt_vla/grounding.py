@@ -235,6 +235,13 @@ class Grounder:
 
     def noun_score(self, ref: Reference, obj: SceneObject) -> tuple[float, str]:
         scores = self.t.noun_scores
+        if ref.purpose and (ref.noun is None or ref.noun in self.lex.generic_nouns or ref.noun == "object"):
+            serves = self.lex.purposes.get(ref.purpose, ())
+            words = (obj.cls, *obj.aliases, *obj.categories)
+            for rank, word in enumerate(serves):
+                if word in words:
+                    return scores["category"] * (1.0 - 0.1 * rank), f"serves to {ref.purpose} ({word})"
+            return 0.0, f"not for {ref.purpose}ing"
         if ref.noun is None or ref.noun in self.lex.generic_nouns or ref.noun == "object":
             return scores["generic"], "any object"
         said = {ref.noun, ref.noun_word or ref.noun}

@@ -38,6 +38,8 @@ class Reference:
     ordinal_from: str | None = None  # left | right | front | back ("the second cup from the right")
     excluded: tuple[Reference, ...] = ()  # "any cup except the blue one", "not the red one"
     other: bool = False  # "the other cup": not the one just used
+    purpose: str | None = None  # "something to clean the table with" -> "clean" (see lexicon purposes)
+    origin: bool = False  # "put it back": where the object stood before it was moved
 
     @property
     def indefinite(self) -> bool:
@@ -73,6 +75,8 @@ class Reference:
                 phrase += f" and {self.relation.second.describe()}"
         if self.anchor is not None:
             phrase += f" to {self.anchor.describe()}"
+        if self.purpose:
+            phrase += f" to {self.purpose}"
         for excluded in self.excluded:
             phrase += f" other than {excluded.describe()}"
         if not article:

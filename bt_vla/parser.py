@@ -146,6 +146,9 @@ class _Parser:
         if rest and rest[0] in self.lex.user_words:
             destination = Reference(text=rest[0], user=True, definite=True)
             rest = rest[1:]
+        if task in ("place", "move") and any(t in self.lex.return_words for t in rest):
+            destination = Reference(text="back", origin=True, definite=True)  # "put it back"
+            rest = [t for t in rest if t not in self.lex.return_words]
         rest = [t for t in rest if t not in self.lex.particles]
         keep = self.lex.user_words | self.lex.robot_words
         while rest and self._is_filler(rest[-1]) and rest[-1] not in keep:
@@ -153,7 +156,7 @@ class _Parser:
         rule = self.rules.tasks.get(task)
         takes_destination = rule is not None and ("destination" in rule.needs or rule.destination_default is not None)
         target_tokens, dest_tokens, placement = rest, None, None
-        if takes_destination and not (destination is not None and destination.user):
+        if takes_destination and not (destination is not None and (destination.user or destination.origin)):
             for k in range(len(rest)):
                 prep = _match(rest, k, self.lex.prepositions)
                 sup = _match(rest, k, self.lex.superlatives) or _match(rest, k, self.lex.ordinal_sides)
@@ -305,6 +308,7 @@ class _Parser:
         ordinal: int | None = None
         other = False
         one_of = False
+        purpose: str | None = None
         j = 0
         while j < len(tokens):
             tok = tokens[j]
@@ -350,12 +354,15 @@ class _Parser:
                 sizes.append(self.lex.sizes[tok][0])
             elif tok in self.adjectives:
                 adjectives.append(tok)
+            elif tok == "to" and j + 1 < len(tokens) and tokens[j + 1] in self.lex.purposes:
+                purpose = tokens[j + 1]  # "something to clean the table with": the rest says what for
+                break
             elif tok in self.lex.fillers or (tok == "to" and nouns):  # "something to drink"
                 pass
             else:
                 unknown.append(tok)
             j += 1
-        if not (nouns or colors or sizes or adjectives or unknown or count or ordinal or other or plural):
+        if not (nouns or colors or sizes or adjectives or unknown or count or ordinal or other or plural or purpose):
             return None, []
         if nouns:
             noun, noun_word = nouns[-1]
@@ -380,6 +387,7 @@ class _Parser:
                 count=count,
                 ordinal=ordinal,
                 other=other,
+                purpose=purpose,
             ),
             unknown,
         )

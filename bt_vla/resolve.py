@@ -52,6 +52,20 @@ def _verbs(rules: RuleBase) -> str:
     return ", ".join(names[:-1]) + " or " + names[-1] if len(names) > 1 else "".join(names)
 
 
+def _support_under(point: tuple[float, ...], obj: SceneObject, objects: dict[str, SceneObject]) -> SceneObject | None:
+    """The object whose top was under ``obj`` when its centre stood at ``point``."""
+    bottom = point[2] - obj.size[2] / 2
+    below = [
+        o
+        for o in objects.values()
+        if o.id != obj.id
+        and abs(point[0] - o.position[0]) <= o.size[0] / 2
+        and abs(point[1] - o.position[1]) <= o.size[1] / 2
+        and o.top <= bottom + 0.03
+    ]
+    return max(below, key=lambda o: o.top) if below else None
+
+
 class Resolver:
     def __init__(self, rules: RuleBase):
         self.rules = rules
@@ -149,7 +163,29 @@ class Resolver:
                 label = objects[target].label()
                 self._ask(res, f"Where should I put the {label}?", f"'{intent.text}' names no destination")
                 return None
-            if destination_ref.user:
+            if destination_ref.origin:
+                origin = self.memory.origins.get(target)
+                if origin is None:
+                    self._ask(
+                        res,
+                        f"The {objects[target].label()} is where it was: where should I put it?",
+                        f"{target} has not been moved in this conversation",
+                    )
+                    return None
+                support = _support_under(origin, objects[target], objects)
+                if support is None:
+                    self._ask(
+                        res,
+                        f"I don't know what the {objects[target].label()} stood on. Where should I put it?",
+                        f"nothing under {target}'s first position",
+                    )
+                    return None
+                destination = support.id
+                params.update(destination=support.id, placement="on", spot=f"{origin[0]:.4f},{origin[1]:.4f}")
+                res.reasons.append(
+                    f"'back' -> on {support.id} at {origin[0]:.3f}, {origin[1]:.3f}, where {target} stood"
+                )
+            elif destination_ref.user:
                 if scene.user is None:
                     self._ask(
                         res,

@@ -49,6 +49,8 @@ class Lexicon:
     exclusions: dict[tuple[str, ...], str] = field(default_factory=dict)
     robot_words: frozenset[str] = frozenset()
     cancel_words: tuple[str, ...] = ()
+    purposes: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    return_words: frozenset[str] = frozenset()
 
     @property
     def generic_nouns(self) -> frozenset[str]:
@@ -65,7 +67,7 @@ class Lexicon:
         for table in (self.quantities, self.superlatives, self.ordinals, self.ordinal_sides, self.exclusions):
             for phrase in table:
                 words.update(phrase)
-        words.update(self.others, self.robot_words, self.indefinite_nouns)
+        words.update(self.others, self.robot_words, self.indefinite_nouns, self.purposes, self.return_words)
         words.update(self.colors, self.sizes, self.particles, self.definite, self.indefinite)
         words.update(self.fillers, self.user_words)
         return words
@@ -164,6 +166,7 @@ _SCHEMA: dict[str, Any] = {
                 "superlatives",
                 "ordinals",
                 "ordinal_sides",
+                "purposes",
             )
         },
         **{
@@ -180,6 +183,7 @@ _SCHEMA: dict[str, Any] = {
                 "exclusions",
                 "robot_words",
                 "cancel_words",
+                "return_words",
             )
         },
         "sizes": {"*": {"words": [], "end": ""}},
@@ -386,6 +390,8 @@ def _lexicon(d: dict) -> Lexicon:
         exclusions={_words(p): "not" for p in _phrases(d, "exclusions")} if "exclusions" in d else {},
         robot_words=frozenset(_phrases(d, "robot_words")) if "robot_words" in d else frozenset(),
         cancel_words=tuple(_phrases(d, "cancel_words")) if "cancel_words" in d else (),
+        purposes={str(k): tuple(_phrases(d["purposes"], k)) for k in d["purposes"]} if "purposes" in d else {},
+        return_words=frozenset(_phrases(d, "return_words")) if "return_words" in d else frozenset(),
         indefinite_nouns=frozenset(_phrases(articles, "indefinite_nouns"))
         if "indefinite_nouns" in articles
         else frozenset(),

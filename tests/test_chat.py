@@ -4,6 +4,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from bt_vla.dialogue import Session
 
 from .conftest import ROOT
@@ -113,3 +115,13 @@ def test_chat_json_lines(tmp_path):
     lines = chat(["pick up the red cup"], "--scene", "kitchen", "--json")
     entry = json.loads(lines[0])
     assert entry["reply"] == "Done: picked up red_cup." and entry["record"]["decision"] == "simple_action"
+
+
+def test_put_it_back_returns_the_object_where_it_stood(engine, kitchen):
+    session = Session(engine, kitchen)
+    session.say("pick up the red cup")
+    session.say("put it on the tray")
+    turn = session.say("put it back")
+    assert turn.reply == "Done: put red_cup on table."
+    assert turn.record.final_positions["red_cup"] == pytest.approx(list(kitchen.get("red_cup").position), abs=1e-3)
+    assert session.say("put the blue cup back").reply.startswith("The blue cup is where it was")

@@ -317,3 +317,40 @@ def test_unreachable_reports_the_restarts_actually_run(engine):
     detail = r.safety[-1]["detail"]
     assert r.decision == "safety_error", detail
     assert f"after {engine.rules.motion.ik_restarts} restarts" in detail
+
+
+def test_purpose_phrases_come_from_the_rule_base(engine):
+    breakfast = engine.load_scene(SCENES / "breakfast.yaml")
+    assert engine.run("bring me something to clean the table with", breakfast).targets == ["sponge"]
+    assert engine.run("hand me something to cut the apple with", breakfast).targets == ["knife"]
+    assert engine.run("give me something to eat", breakfast).targets == ["apple"]
+
+
+def test_a_new_noun_through_rules_grounds_without_code_changes(tmp_path):
+    (tmp_path / "lexicon.yaml").write_text("nouns:\n  gizmo: [widget, doohickey]\ncolors:\n  teal: [teal, turquoise]\n")
+    engine = Engine(rules_dir=tmp_path)
+    s = engine.scene_from_dict(
+        {
+            "objects": [
+                {
+                    "id": "g1",
+                    "class": "gizmo",
+                    "color": "teal",
+                    "position": [0.45, 0.0, 0.03],
+                    "size": [0.05, 0.05, 0.06],
+                    "confidence": 0.95,
+                },
+                {
+                    "id": "g2",
+                    "class": "gizmo",
+                    "color": "red",
+                    "position": [0.45, 0.2, 0.03],
+                    "size": [0.05, 0.05, 0.06],
+                    "confidence": 0.95,
+                },
+            ]
+        }
+    )
+    r = engine.run("pick up the turquoise doohickey", s)
+    assert r.decision == "simple_action" and r.targets == ["g1"] and r.unknown_words == []
+    assert Engine().run("pick up the turquoise doohickey", s).decision == "request_clarification"

@@ -4,6 +4,7 @@ params:
   target: {required: true, doc: id of the object to move}
   destination: {required: true, doc: id of the surface or container}
   placement: {default: "on", doc: "on or in"}
+  spot: {default: "", doc: "x,y (scene frame) to set it down at, tried before the destination's centre"}
 root:
   fallback:
     name: place_or_hold
@@ -16,7 +17,7 @@ root:
             - ground: {ref: $target, as: target}
             - ground: {ref: $destination, as: destination}
             - confidence: {}
-            - placement_clear: {object: target, destination: destination, placement: $placement}
+            - placement_clear: {object: target, destination: destination, placement: $placement, at: $spot}
             # prove the whole motion (pick if needed, then place) before anything moves
             - fallback:
                 name: pick_feasible

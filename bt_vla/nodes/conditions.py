@@ -136,6 +136,7 @@ class GripperFits(Leaf):
         "object": _OBJECT,
         "destination": Param("str", default="destination", doc="symbol of the surface or container"),
         "placement": Param("str", default="on", choices=("on", "in"), doc="set it on or in the destination"),
+        "at": Param("str", default="", doc="'x,y' to try first (e.g. where the object stood before)"),
     },
     doc="Compute where the object will rest and refuse if it would overlap or crowd another object.",
 )
@@ -158,11 +159,12 @@ class PlacementClear(Leaf):
             ctx.check("clearance", False, detail)
             return self.fail(detail)
         centre = resting_centre(obj, dest, placement, ctx.rules.motion.place_clearance_m)
+        preferred = _parse_spot(self.params.get("at") or "", centre)
         size = np.array(obj.size)
         supports = {o.id for o in ctx.world.objects.values() if _supports(o, dest)}
         others = [o for o in ctx.world.objects.values() if o.id not in (obj.id, dest.id) and o.id not in supports]
         goal, blocker = None, None
-        for spot in _spots(centre, obj, dest, clearance):
+        for spot in [*preferred, *_spots(centre, obj, dest, clearance)]:
             gaps = [(boxes_gap(spot, size, np.array(o.position), np.array(o.size)), o.id) for o in others]
             closest = min(gaps, default=(np.inf, None))
             if closest[0] >= clearance:
@@ -182,6 +184,16 @@ class PlacementClear(Leaf):
         detail = f"{obj.id} fits {placement} {dest.id} at [{', '.join(f'{v:.3f}' for v in goal)}]"
         ctx.check("clearance", True, detail)
         return self.succeed(detail)
+
+
+def _parse_spot(text: str, centre: np.ndarray) -> list[np.ndarray]:
+    if not text:
+        return []
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError as exc:
+        raise ValueError(f"placement spot {text!r} is not 'x,y'") from exc
+    return [np.array([x, y, centre[2]])]
 
 
 def _spots(centre: np.ndarray, obj, dest, clearance: float) -> list[np.ndarray]:

@@ -137,3 +137,17 @@ robot_words: [you, yourself]
 
 # in a conversation: drop the robot's open question
 cancel_words: [never mind, nevermind, cancel, forget it, forget about it, nothing, stop asking]
+
+# purpose phrases: "something to clean the table with" -> the classes or categories that serve the
+# purpose, the preferred first
+purposes:
+  drink: [drink, bottle, can, cup]
+  clean: [cleaning, sponge, cloth, towel]
+  wipe: [cleaning, sponge, cloth, towel]
+  eat: [snack, fruit, food]
+  cut: [knife, scissors]
+  carry: [tray, box, basket]
+  pour: [bottle, jug, kettle]
+
+# "put it back": return the object to where it stood before the robot moved it
+return_words: [back]
