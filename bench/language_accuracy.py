@@ -20,7 +20,7 @@ from bt_vla.corpus import load_cases, run_cases, summarize  # noqa: E402
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--corpus", default=str(ROOT / "tests" / "corpus" / "language.yaml"))
+    parser.add_argument("--corpus", default=str(ROOT / "tests" / "corpus"))
     parser.add_argument("--failures", action="store_true", help="list every case that failed")
     args = parser.parse_args()
     cases = load_cases(args.corpus)

@@ -35,8 +35,13 @@ class CaseResult:
 
 
 def load_cases(path: str | Path) -> list[dict]:
-    data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    return list(data["cases"])
+    """Cases from one corpus file, or from every ``*.yaml`` in a folder."""
+    path = Path(path)
+    files = sorted(path.glob("*.yaml")) if path.is_dir() else [path]
+    cases: list[dict] = []
+    for file in files:
+        cases.extend(yaml.safe_load(file.read_text(encoding="utf-8"))["cases"])
+    return cases
 
 
 def run_cases(cases: list[dict], engine: Engine | None = None) -> list[CaseResult]:

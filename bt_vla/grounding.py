@@ -143,6 +143,11 @@ class Grounder:
                 "farthest": -float(np.linalg.norm(p - anchor)),
             }[ref.superlative or "nearest"]
 
+        if ref.anchor is not None and not (ref.anchor.user or ref.anchor.robot):
+            anchor_ids = {
+                c.object_id for c in self.score_all(ref.anchor, list(objects.values())) if c.score >= self.t.min_score
+            }
+            fitting = [c for c in fitting if c.object_id not in anchor_ids] or fitting  # not the sponge itself
         ranked = sorted(fitting, key=key)
         if len(ranked) > 1 and abs(key(ranked[1]) - key(ranked[0])) < _TIE_M:
             tied = tuple(c.object_id for c in ranked if abs(key(c) - key(ranked[0])) < _TIE_M)
@@ -244,13 +249,20 @@ class Grounder:
             return 0.0, f"not for {ref.purpose}ing"
         if ref.noun is None or ref.noun in self.lex.generic_nouns or ref.noun == "object":
             return scores["generic"], "any object"
-        said = {ref.noun, ref.noun_word or ref.noun}
+        word = ref.noun_word or ref.noun
+        said = {ref.noun, word}
         canon = lambda w: self.lex.nouns.get((w,), w)  # noqa: E731
-        if obj.cls in said or canon(obj.cls) in said:
+        if obj.cls == word:
             return scores["class"], f"is a {obj.cls}"
+        if word in obj.aliases:
+            return scores["alias"], f"also called {word}"
+        if obj.cls in said or canon(obj.cls) in said:
+            # a synonym from the lexicon ("mug" for a cup): fits, but less than an object called that
+            exact = word == ref.noun
+            return (scores["class"] if exact else scores["category"]), f"is a {obj.cls}"
         for alias in obj.aliases:
             if alias in said or canon(alias) in said:
-                return scores["alias"], f"also called {alias}"
+                return scores["category"], f"also called {alias}"
         for category in obj.categories:
             if category in said or canon(category) in said:
                 return scores["category"], f"is a kind of {category}"
@@ -302,7 +314,7 @@ class Grounder:
         ]
         by_id = {o.id: o for o in objects}
         gaps = [_gap(obj, by_id[a.object_id]) for a in anchors]
-        return max(0.05, 1.0 - min(gaps, default=_NEAR_M) / _NEAR_M)
+        return max(0.05, 1.0 - 0.5 * min(gaps, default=_NEAR_M) / _NEAR_M)
 
     def relation_holds(self, obj: SceneObject, relation: Relation, objects: list[SceneObject]) -> tuple[bool, str]:
         others = [o for o in objects if o.id != obj.id]

@@ -151,8 +151,8 @@ class _Parser:
             rest = [t for t in rest if t not in self.lex.return_words]
         rest = [t for t in rest if t not in self.lex.particles]
         keep = self.lex.user_words | self.lex.robot_words
-        while rest and self._is_filler(rest[-1]) and rest[-1] not in keep:
-            rest.pop()
+        while rest and self._is_filler(rest[-1]) and rest[-1] not in keep and (rest[-1],) not in self.nouns:
+            rest.pop()  # "... please" goes, "the can" stays
         rule = self.rules.tasks.get(task)
         takes_destination = rule is not None and ("destination" in rule.needs or rule.destination_default is not None)
         target_tokens, dest_tokens, placement = rest, None, None
@@ -172,7 +172,7 @@ class _Parser:
             if dest is not None:
                 destination = dest
         intents = []
-        for part in [*self._split_objects(target_tokens), *more_targets]:
+        for part in self._split_objects(target_tokens):
             target, t_unknown = self.noun_phrase(part, allow_relation=not takes_destination)
             intents.append(
                 Intent(
@@ -187,6 +187,13 @@ class _Parser:
                 )
             )
             unknown = []  # each word is reported once
+        for part in more_targets:
+            # "put the apple on the tray and the banana on the bowl": each further object is a clause of
+            # its own with the same verb, and the same destination unless it names one
+            for sub in self.step(tokens[i : i + length] + part):
+                if sub.destination is None:
+                    sub = replace(sub, destination=destination, placement=intents[0].placement)
+                intents.append(sub)
         return intents
 
     def _split_objects(self, tokens: list[str], inside_between: bool = True) -> list[list[str]]:
@@ -228,8 +235,9 @@ class _Parser:
                 excluded, ex_unknown = self.noun_phrase(tokens[k + exclusion[1] :], allow_relation=True)
                 if head is None:  # "not the red one": the thing meant is not named at all
                     head = Reference(text=" ".join(tokens), definite=True)
-                if excluded is not None:
-                    head = replace(head, excluded=(*head.excluded, excluded), text=" ".join(tokens))
+                if excluded is not None:  # "not the blue one, not the white one": both are excluded
+                    flat = (replace(excluded, excluded=()), *excluded.excluded)
+                    head = replace(head, excluded=(*head.excluded, *flat), text=" ".join(tokens))
                 return head, head_unknown + ex_unknown
         superlative: str | None = None
         side: str | None = None

@@ -75,5 +75,9 @@ class WordNormalizer:
         if limit == 0:
             return None
         choices = self._choices if len(word) > 3 else [c for c in self._choices if c[0] == word[0]]
-        best = process.extractOne(word, choices, scorer=OSA.distance, score_cutoff=limit)
-        return best[0] if best is not None else None
+        close = process.extract(word, choices, scorer=OSA.distance, score_cutoff=limit, limit=8)
+        if not close:
+            return None
+        # fewest edits first; among equals, keep the first letter ("yelow" is yellow, not below)
+        best = min(close, key=lambda m: (m[1], m[0][0] != word[0], m[0]))
+        return best[0]

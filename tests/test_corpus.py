@@ -4,12 +4,12 @@ from bt_vla.corpus import load_cases, run_cases, summarize
 
 from .conftest import ROOT
 
-CORPUS = ROOT / "tests" / "corpus" / "language.yaml"
+CORPUS = ROOT / "tests" / "corpus"
 
 
 def test_language_corpus_passes_in_full(engine):
     cases = load_cases(CORPUS)
-    assert len(cases) >= 140
+    assert len(cases) >= 300
     results = run_cases(cases, engine)
     failures = [f"{r.scene}: {r.text!r}: {r.why}" for r in results if not r.ok]
     assert failures == [], "\n".join(failures)
