@@ -81,6 +81,7 @@ class Resolver:
         res = Resolution()
         self.memory = memory or Memory()
         previous: tuple[str, ...] = self.memory.recent  # the objects just talked about ("it", "the other")
+        self._noun = self.memory.last_noun  # the noun "one" stands for ("the red one")
         for intent in parsed.steps:
             if intent.task is None and intent.target is not None and self.memory.last_task and not intent.unknown_words:
                 # "now the other one": the same task again, for another object
@@ -96,6 +97,7 @@ class Resolver:
                 return res
             res.steps.extend(steps)
             previous = tuple(s.target for s in steps)
+            self._noun = objects[previous[-1]].cls  # "the blue cup, then the red one"
         return res
 
     def _ask(self, res: Resolution, question: str, reason: str, candidates: tuple[str, ...] = ()) -> None:
@@ -248,8 +250,8 @@ class Resolver:
             return (self.memory.last_destination,)
         generic = ref.noun is None or ref.noun in self.rules.lexicon.generic_nouns
         named = ref.pronoun or ref.user or ref.robot
-        if generic and not named and ref.noun_word in (None, "one") and self.memory.last_noun:
-            ref = replace(ref, noun=self.memory.last_noun, noun_word=self.memory.last_noun)  # "the red one"
+        if generic and not named and ref.noun_word in (None, "one") and self._noun:
+            ref = replace(ref, noun=self._noun, noun_word=self._noun)  # "the red one"
         if ref.pronoun:
             if not previous:
                 self._ask(res, f"What do you mean by '{ref.text}'?", f"'{ref.text}' refers to nothing said before")

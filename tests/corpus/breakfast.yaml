@@ -169,3 +169,7 @@ cases:
   - {text: put the banana on the cookie box, scene: breakfast, expect: act, targets: [banana], destination: cookie_box, tags: [destination]}
   - {text: place the sponge into the bowl, scene: breakfast, expect: refuse, tags: [safety, clearance]}  # 9 cm sponge, 7.5 cm bowl
   - {text: move the soda next to the tray, scene: breakfast, expect: ask, tags: [destination]}
+  # "one" stands for the noun just used
+  - {text: put the blue cup on the tray and then the red one, scene: breakfast, expect: act, targets: [small_cup, coffee_mug], destination: tray, tags: [anaphora, multi]}
+  - {text: put the white cup on the tray and then the blue one, scene: breakfast, expect: act, targets: [glass_cup, small_cup], destination: tray, tags: [anaphora, multi]}
+  - {text: put the left cup on the tray and then the right one, scene: two_red_cups, expect: act, targets: [red_cup_left, red_cup_right], destination: tray, tags: [anaphora, multi, superlative]}
