@@ -160,6 +160,8 @@ def _chat(args: argparse.Namespace) -> int:
     engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot)
     scene = engine.load_scene(_scene_path(args.scene))
     history = Path(args.history) if args.history else None
+    if history is not None and (history.is_dir() or not history.parent.is_dir()):
+        raise BtVlaError(f"{history}: --history needs a file in an existing folder")
     if args.resume:
         session = Session.resume(engine, scene, Path(args.resume), history)
         print(f"bt-vla: resumed after turn {session.turn} from {args.resume}", file=sys.stderr)

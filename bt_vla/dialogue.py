@@ -127,9 +127,11 @@ class Session:
                     final_positions=r.final_positions,
                 )
             entry["memory"] = self.memory.to_dict()
-            self.history.parent.mkdir(parents=True, exist_ok=True)
-            with self.history.open("a", encoding="utf-8") as f:
-                f.write(json.dumps(entry) + "\n")
+            try:
+                with self.history.open("a", encoding="utf-8") as f:
+                    f.write(json.dumps(entry) + "\n")
+            except OSError as exc:
+                raise BtVlaError(f"{self.history}: cannot write the history: {exc.strerror or exc}") from exc
         return turn
 
 

@@ -238,7 +238,7 @@ def _remember(memory: Memory, run: _Run, record: DecisionRecord) -> None:
         memory.held_offset = [float(v) for v in world.held.offset_in_hand] if world.held else None
     if record.targets:
         memory.recent = tuple(record.targets)
-        memory.last_noun = world.objects[record.targets[-1]].cls if record.targets[-1] in world.objects else None
+        memory.last_noun = run.resolution.noun or memory.last_noun
         memory.last_task = run.resolution.steps[len(run.tasks) - 1].task if run.tasks else memory.last_task
         memory.last_destination = record.destination if record.destination != "user" else None
     ambiguous = [g for g in run.resolution.groundings if g.status == "ambiguous"]

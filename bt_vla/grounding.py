@@ -16,6 +16,7 @@ import numpy as np
 from bt_vla.intent import Reference, Relation
 from bt_vla.rulebase import Lexicon, Thresholds
 from bt_vla.scene import Scene, SceneObject
+from bt_vla.words import singular
 
 _NEAR_M = 0.25
 _ON_TOLERANCE_M = 0.03
@@ -274,8 +275,10 @@ class Grounder:
         for key, value in obj.attributes.items():
             if str(key).lower() == word and value is True:
                 return True
-            if isinstance(value, str) and word in value.lower().split():
-                return True
+            if isinstance(value, str):
+                said = value.lower().split()
+                if word in said or word in {singular(w) for w in said}:
+                    return True
         return False
 
     def _apply_sizes(

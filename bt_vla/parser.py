@@ -14,7 +14,7 @@ from dataclasses import dataclass, field, replace
 from bt_vla.errors import InstructionError
 from bt_vla.intent import Intent, ParsedInstruction, Reference, Relation
 from bt_vla.rulebase import Lexicon, RuleBase
-from bt_vla.words import WordNormalizer
+from bt_vla.words import WordNormalizer, singular
 
 _TOKEN = re.compile(r"[^\s,.;:!?\"()\[\]{}]+|,")
 _SENTENCE_BREAK = re.compile(r"[.;:!?]+(?=\s|$)")
@@ -40,6 +40,7 @@ def scene_vocabulary(objects: Iterable) -> Vocabulary:
                 adjectives.add(str(key).lower())
             elif isinstance(value, str):
                 adjectives.update(value.lower().split())
+    adjectives |= {one for word in adjectives if (one := singular(word))}  # "cookies" -> "cookie box"
     return Vocabulary(frozenset(nouns), frozenset(adjectives))
 
 
@@ -99,7 +100,10 @@ class _Parser:
                         else _match(tokens, j, self.conjunctions)[1]
                     )
                 has_verb = any(_match(current, k, self.lex.verbs) for k in range(len(current)))
-                if j < len(tokens) and _match(tokens, j, self.lex.verbs) and has_verb:
+                k = j
+                while k < len(tokens) and (negation := _match(tokens, k, self.negations)):
+                    k += negation[1]  # ", don't pick up the banana" is a clause of its own
+                if k < len(tokens) and _match(tokens, k, self.lex.verbs) and has_verb:
                     steps.append(current)
                     current = []
                     i = j
@@ -146,9 +150,10 @@ class _Parser:
         if rest and rest[0] in self.lex.user_words:
             destination = Reference(text=rest[0], user=True, definite=True)
             rest = rest[1:]
-        if task in ("place", "move") and any(t in self.lex.return_words for t in rest):
-            destination = Reference(text="back", origin=True, definite=True)  # "put it back"
-            rest = [t for t in rest if t not in self.lex.return_words]
+        tail = [t for t in rest if t not in self.lex.particles and not self._is_filler(t)]
+        if task in ("place", "move") and tail and tail[-1] in self.lex.return_words:
+            destination = Reference(text="back", origin=True, definite=True)  # "put it back", not "the back cup"
+            rest = rest[: len(rest) - 1 - rest[::-1].index(tail[-1])] + rest[len(rest) - rest[::-1].index(tail[-1]) :]
         rest = [t for t in rest if t not in self.lex.particles]
         keep = self.lex.user_words | self.lex.robot_words
         while rest and self._is_filler(rest[-1]) and rest[-1] not in keep and (rest[-1],) not in self.nouns:
@@ -201,6 +206,8 @@ class _Parser:
         'the cup between the bottle and the tray'."""
         if inside_between and "between" in tokens:
             return [tokens]
+        if any(_match(tokens, k, self.lex.exclusions) for k in range(1, len(tokens))):
+            return [tokens]  # "any cup except the blue one and the red one" is one object
         parts: list[list[str]] = [[]]
         i = 0
         while i < len(tokens):
@@ -232,12 +239,22 @@ class _Parser:
             exclusion = _match(tokens, k, self.lex.exclusions)
             if exclusion and not (k == 0 and exclusion[1] == len(tokens)):
                 head, head_unknown = self.noun_phrase(tokens[:k], allow_relation) if k else (None, [])
-                excluded, ex_unknown = self.noun_phrase(tokens[k + exclusion[1] :], allow_relation=True)
+                tail = tokens[k + exclusion[1] :]
+                parts: list[list[str]] = [[]]
+                for tok in tail:  # "an apple or a banana", "the blue one and the red one"
+                    if tok in self.lex.alternatives or tok in ("and", ","):
+                        parts.append([])
+                    else:
+                        parts[-1].append(tok)
                 if head is None:  # "not the red one": the thing meant is not named at all
                     head = Reference(text=" ".join(tokens), definite=True)
-                if excluded is not None:  # "not the blue one, not the white one": both are excluded
-                    flat = (replace(excluded, excluded=()), *excluded.excluded)
-                    head = replace(head, excluded=(*head.excluded, *flat), text=" ".join(tokens))
+                ex_unknown: list[str] = []
+                for part in (p for p in parts if p):
+                    excluded, unknown_part = self.noun_phrase(part, allow_relation=True)
+                    ex_unknown += unknown_part
+                    if excluded is not None:  # "not the blue one, not the white one": both are excluded
+                        flat = (replace(excluded, excluded=()), *excluded.excluded)
+                        head = replace(head, excluded=(*head.excluded, *flat), text=" ".join(tokens))
                 return head, head_unknown + ex_unknown
         superlative: str | None = None
         side: str | None = None

@@ -32,6 +32,7 @@ class Resolution:
     candidates: list[str] = field(default_factory=list)
     groundings: list[Grounding] = field(default_factory=list)
     reasons: list[str] = field(default_factory=list)
+    noun: str | None = None  # the noun the last step was about, as said ("fruit"), for "the red one"
 
 
 def _article(phrase: str) -> str:
@@ -82,6 +83,8 @@ class Resolver:
         self.memory = memory or Memory()
         previous: tuple[str, ...] = self.memory.recent  # the objects just talked about ("it", "the other")
         self._noun = self.memory.last_noun  # the noun "one" stands for ("the red one")
+        self.mentioned: list[str] = list(self.memory.recent)  # in the order they were named
+        self._unknown: list[str] = []
         for intent in parsed.steps:
             if intent.task is None and intent.target is not None and self.memory.last_task and not intent.unknown_words:
                 # "now the other one": the same task again, for another object
@@ -92,12 +95,32 @@ class Resolver:
                     destination = Reference(text="there", definite=True)
                 intent = replace(intent, task=self.memory.last_task, verb=verb, destination=destination)
                 res.reasons.append(f"no verb: doing '{verb}' again, as last time")
+            if intent.negated and res.steps and intent.target is not None:
+                # "pick up the apple, don't pick up the banana": a constraint, not a step
+                forbidden = self._ground(intent.target, scene, objects, previous, res, "target", None)
+                if forbidden is None:
+                    return res
+                if set(forbidden) & {s.target for s in res.steps}:
+                    self._ask(
+                        res,
+                        "You asked me both to do that and not to. Which is it?",
+                        f"'{intent.text}' contradicts an earlier step",
+                        tuple(forbidden),
+                    )
+                    return res
+                res.reasons.append(f"not doing '{intent.text}', as you asked")
+                continue
+            self._unknown = list(dict.fromkeys(intent.unknown_words))
             steps = self._step(intent, scene, objects, previous, res)
             if steps is None:
                 return res
             res.steps.extend(steps)
             previous = tuple(s.target for s in steps)
-            self._noun = objects[previous[-1]].cls  # "the blue cup, then the red one"
+            self.mentioned.extend(p for p in previous if p not in self.mentioned)
+            said = intent.target.noun if intent.target is not None else None
+            generic = said is None or said in self.rules.lexicon.generic_nouns or said == "object"
+            self._noun = objects[previous[-1]].cls if generic else said  # "the fruit ... the red one"
+            res.noun = self._noun
         return res
 
     def _ask(self, res: Resolution, question: str, reason: str, candidates: tuple[str, ...] = ()) -> None:
@@ -250,6 +273,20 @@ class Resolver:
             return (self.memory.last_destination,)
         generic = ref.noun is None or ref.noun in self.rules.lexicon.generic_nouns
         named = ref.pronoun or ref.user or ref.robot
+        if generic and ref.ordinal and not named and ref.noun_word in (None, "one") and role == "target":
+            # "the first one" counts what was named, not positions on the table
+            n = ref.ordinal
+            if self.mentioned and (1 <= n <= len(self.mentioned) or n == -1):
+                chosen = self.mentioned[n - 1] if n > 0 else self.mentioned[-1]
+                res.reasons.append(f"'{ref.text}' -> {chosen} (named {'last' if n == -1 else f'#{n}'})")
+                return (chosen,)
+            self._ask(
+                res,
+                f"The {replace(ref, definite=False).describe(article=False)} of what?",
+                f"'{ref.text}' has nothing to count",
+                (),
+            )
+            return None
         if generic and not named and ref.noun_word in (None, "one") and self._noun:
             ref = replace(ref, noun=self._noun, noun_word=self._noun)  # "the red one"
         if ref.pronoun:
@@ -263,6 +300,15 @@ class Resolver:
         pool = {k: v for k, v in objects.items() if k != exclude}
         grounding = self.grounder.ground(ref, scene, pool, prefer_movable=role == "target", recent=previous)
         res.groundings.append(grounding)
+        if grounding.status == "none" and exclude is not None and role == "destination":
+            alone = self.grounder.ground(ref, scene, {exclude: objects[exclude]})
+            if alone.status == "unique":  # "put the red cup on the red cup"
+                self._ask(
+                    res,
+                    f"I can't put the {objects[exclude].label()} on itself. Where should it go?",
+                    f"the destination '{ref.text}' is the object itself",
+                )
+                return None
         if grounding.status == "none":
             wanted = replace(ref, definite=False).describe()
             question = grounding.note or f"I can't see {wanted}."
@@ -281,6 +327,18 @@ class Resolver:
             )
             return None
         ids = grounding.ids
+        not_understood = [w for w in self._unknown if w in ref.text.split()]
+        if not_understood:  # "an unhealthy snack": a word that may change which object is meant
+            options = describe_candidates(ids, objects)
+            words = ", ".join(f"'{w}'" for w in not_understood)
+            self._ask(
+                res,
+                f"I don't know the {'words' if len(not_understood) > 1 else 'word'} {words}. "
+                f"Do you mean {join_or(options)}?",
+                f"{words} in '{ref.text}' is not in the rule base",
+                tuple(ids),
+            )
+            return None
         how = "best of several fitting" if ref.indefinite and len(grounding.candidates) > 1 else "the one fitting"
         if ref.superlative or ref.ordinal:
             how = f"the {replace(ref, definite=False).describe(article=False)}"

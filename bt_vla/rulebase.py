@@ -51,6 +51,7 @@ class Lexicon:
     cancel_words: tuple[str, ...] = ()
     purposes: dict[str, tuple[str, ...]] = field(default_factory=dict)
     return_words: frozenset[str] = frozenset()
+    alternatives: frozenset[str] = frozenset()
 
     @property
     def generic_nouns(self) -> frozenset[str]:
@@ -67,7 +68,9 @@ class Lexicon:
         for table in (self.quantities, self.superlatives, self.ordinals, self.ordinal_sides, self.exclusions):
             for phrase in table:
                 words.update(phrase)
-        words.update(self.others, self.robot_words, self.indefinite_nouns, self.purposes, self.return_words)
+        words.update(
+            self.others, self.robot_words, self.indefinite_nouns, self.purposes, self.return_words, self.alternatives
+        )
         words.update(self.colors, self.sizes, self.particles, self.definite, self.indefinite)
         words.update(self.fillers, self.user_words)
         return words
@@ -184,6 +187,7 @@ _SCHEMA: dict[str, Any] = {
                 "robot_words",
                 "cancel_words",
                 "return_words",
+                "alternatives",
             )
         },
         "sizes": {"*": {"words": [], "end": ""}},
@@ -392,6 +396,7 @@ def _lexicon(d: dict) -> Lexicon:
         cancel_words=tuple(_phrases(d, "cancel_words")) if "cancel_words" in d else (),
         purposes={str(k): tuple(_phrases(d["purposes"], k)) for k in d["purposes"]} if "purposes" in d else {},
         return_words=frozenset(_phrases(d, "return_words")) if "return_words" in d else frozenset(),
+        alternatives=frozenset(_phrases(d, "alternatives")) if "alternatives" in d else frozenset(),
         indefinite_nouns=frozenset(_phrases(articles, "indefinite_nouns"))
         if "indefinite_nouns" in articles
         else frozenset(),

@@ -18,7 +18,7 @@ def format_summary(record: DecisionRecord, show_trace: bool = False) -> str:
     lines: list[str] = []
 
     def row(label: str, text: str) -> None:
-        lines.append(f"{label:<12}{text}")
+        lines.append(f"{label:<12}{text}" if len(label) < 12 else f"{label}  {text}")
 
     task = " + ".join(r.task) if isinstance(r.task, list) else (r.task or "-")
     row("decision", f"{r.decision}  ({task})")

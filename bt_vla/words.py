@@ -25,6 +25,12 @@ def singular(word: str) -> str | None:
     return result if result and result != word else None
 
 
+@functools.lru_cache(maxsize=4096)
+def is_english(word: str) -> bool:
+    """Is ``word`` in lemminflect's English dictionary? Such words are never 'repaired' into others."""
+    return bool(lemminflect.getAllLemmas(word))
+
+
 def max_distance(word: str) -> int:
     """Edits (insertions, deletions, substitutions, swaps of neighbours) still taken for a slip of the
     keyboard: 1 up to 5 letters, 2 from 6; words under 3 letters are never repaired."""
@@ -72,8 +78,8 @@ class WordNormalizer:
 
     def repair(self, word: str) -> str | None:
         limit = max_distance(word)
-        if limit == 0:
-            return None
+        if limit == 0 or is_english(word):
+            return None  # "kick" is a word of its own, not a slip for "pick"
         choices = self._choices if len(word) > 3 else [c for c in self._choices if c[0] == word[0]]
         close = process.extract(word, choices, scorer=OSA.distance, score_cutoff=limit, limit=8)
         if not close:

@@ -97,20 +97,23 @@ conjunctions: [and then, after that, then, and, afterwards, next]
 # "both cups", "two cups", "all the cups": how many objects the step is about
 quantities:
   all: [all, every, each]
-  "1": [one of, any of, either of, any one of]
-  "2": [two, both, pair of]
+  "1": [one of, any of, either of, any one of, a piece of, piece of, a bit of]
+  "2": [two, both, pair of, a couple of, couple of, a pair of]
   "3": [three]
   "4": [four]
   "5": [five]
 
 # which one of the fitting objects, by position from the robot's point of view
 superlatives:
-  leftmost: [leftmost, left, on the left, at left, at the left, to the left, left-hand, left hand]
-  rightmost: [rightmost, right, on the right, at right, at the right, to the right, right-hand, right hand]
-  frontmost: [frontmost, in front, at the front]
-  backmost: [backmost, at the back, in the back, rear]
-  nearest: [nearest, closest]
-  farthest: [farthest, furthest]
+  # the person faces the robot, so their left is the robot's right ("on my left" = rightmost)
+  leftmost: [leftmost, left, on the left, at left, at the left, to the left, left-hand, left hand, on my right,
+             to my right, my right, on your left, to your left, your left]
+  rightmost: [rightmost, right, on the right, at right, at the right, to the right, right-hand, right hand,
+              on my left, to my left, my left, on your right, to your right, your right]
+  frontmost: [frontmost, front, in front, at the front]
+  backmost: [backmost, back, at the back, in the back, rear]
+  nearest: [nearest, closest, closer, nearer]
+  farthest: [farthest, furthest, farther, further]
 
 # "the second cup (from the left)"; the default side is the left
 ordinals:
@@ -129,7 +132,7 @@ ordinal_sides:
 others: [other]
 
 # "any cup except the blue one", "a fruit that isn't an apple", "not the red one"
-exclusions: [except, except for, but not, other than, apart from, not, "that isn't", that isnt, that is not,
+exclusions: [except, except for, but, but not, other than, apart from, not, "that isn't", that isnt, that is not,
              "which isn't", which isnt, which is not, "that's not", "that aren't", that are not]
 
 # words that mean the robot itself ("the cup closest to you")
@@ -151,3 +154,6 @@ purposes:
 
 # "put it back": return the object to where it stood before the robot moved it
 return_words: [back]
+
+# "a fruit that isn't an apple or a banana": words that list alternatives
+alternatives: ["or", nor]

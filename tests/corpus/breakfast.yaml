@@ -98,7 +98,7 @@ cases:
   - {text: pick up the first cup from the right, scene: breakfast, expect: act, targets: [small_cup], tags: [ordinal]}
   - {text: pick up the second red cup, scene: two_red_cups, expect: act, targets: [red_cup_right], tags: [ordinal]}
   - {text: pick up the third red cup, scene: two_red_cups, expect: ask, tags: [ordinal, nothing_fits]}
-  - {text: pick up the second one, scene: two_red_cups, expect: act, targets: [red_cup_right], tags: [ordinal]}
+  - {text: pick up the second one, scene: two_red_cups, expect: ask, tags: [ordinal]}  # the second what? nothing named yet
   - {text: pick up the second cup from the front, scene: breakfast, expect: act, targets: [glass_cup], tags: [ordinal]}
   # exclusion and other
   - {text: pick up a cup except the red one, scene: breakfast, expect: act, targets: [small_cup], tags: [exclusion]}
