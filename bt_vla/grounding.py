@@ -272,6 +272,9 @@ class Grounder:
     def _has_attribute(self, obj: SceneObject, word: str) -> bool:
         if word in obj.categories or word in obj.nouns:
             return True
+        for prefix in self.lex.negative_prefixes:  # "unhealthy": healthy is false
+            if word.startswith(prefix) and obj.attributes.get(word[len(prefix) :]) is False:
+                return True
         for key, value in obj.attributes.items():
             if str(key).lower() == word and value is True:
                 return True

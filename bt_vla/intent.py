@@ -40,6 +40,7 @@ class Reference:
     other: bool = False  # "the other cup": not the one just used
     purpose: str | None = None  # "something to clean the table with" -> "clean" (see lexicon purposes)
     origin: bool = False  # "put it back": where the object stood before it was moved
+    below: bool = False  # "put it down": on whatever is under it now
 
     @property
     def indefinite(self) -> bool:

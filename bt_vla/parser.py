@@ -36,8 +36,8 @@ def scene_vocabulary(objects: Iterable) -> Vocabulary:
     for obj in objects:
         nouns.update(n.lower() for n in (*obj.nouns, *obj.categories))
         for key, value in obj.attributes.items():
-            if value is True:
-                adjectives.add(str(key).lower())
+            if isinstance(value, bool):  # "healthy", and its negations "unhealthy", "non-healthy"
+                adjectives.update(f"{prefix}{key}".lower() for prefix in ("", "un", "non-", "non"))
             elif isinstance(value, str):
                 adjectives.update(value.lower().split())
     adjectives |= {one for word in adjectives if (one := singular(word))}  # "cookies" -> "cookie box"
@@ -150,7 +150,18 @@ class _Parser:
         if rest and rest[0] in self.lex.user_words:
             destination = Reference(text=rest[0], user=True, definite=True)
             rest = rest[1:]
+        for k in range(len(rest) - 1, -1, -1):  # "the red cup, no, the blue cup": the last one counts
+            correction = _match(rest, k, self.lex.corrections)
+            if correction and k + correction[1] < len(rest):
+                said = [t for t in rest[:k] if (t,) in self.nouns and self.nouns[(t,)] != "object"]
+                rest = rest[k + correction[1] :]
+                if said and "one" in rest:  # "the red cup, I mean the blue one": one = cup
+                    rest = [said[-1] if t == "one" else t for t in rest]
+                break
         tail = [t for t in rest if t not in self.lex.particles and not self._is_filler(t)]
+        bare = [t for t in rest if not self._is_filler(t)]
+        if task in ("place", "move") and bare and bare[-1] in self.lex.down_words and destination is None:
+            destination = Reference(text="down", below=True, definite=True)  # "put it down"
         if task in ("place", "move") and tail and tail[-1] in self.lex.return_words:
             destination = Reference(text="back", origin=True, definite=True)  # "put it back", not "the back cup"
             rest = rest[: len(rest) - 1 - rest[::-1].index(tail[-1])] + rest[len(rest) - rest[::-1].index(tail[-1]) :]
@@ -161,7 +172,9 @@ class _Parser:
         rule = self.rules.tasks.get(task)
         takes_destination = rule is not None and ("destination" in rule.needs or rule.destination_default is not None)
         target_tokens, dest_tokens, placement = rest, None, None
-        if takes_destination and not (destination is not None and (destination.user or destination.origin)):
+        if takes_destination and not (
+            destination is not None and (destination.user or destination.origin or destination.below)
+        ):
             for k in range(len(rest)):
                 prep = _match(rest, k, self.lex.prepositions)
                 sup = _match(rest, k, self.lex.superlatives) or _match(rest, k, self.lex.ordinal_sides)

@@ -67,6 +67,19 @@ def _support_under(point: tuple[float, ...], obj: SceneObject, objects: dict[str
     return max(below, key=lambda o: o.top) if below else None
 
 
+def _highest_under(point: tuple[float, ...], target: str, objects: dict[str, SceneObject]) -> SceneObject | None:
+    """The highest surface under ``point`` (in the table plane), for "put it down"."""
+    under = [
+        o
+        for o in objects.values()
+        if o.id != target
+        and abs(point[0] - o.position[0]) <= o.size[0] / 2
+        and abs(point[1] - o.position[1]) <= o.size[1] / 2
+        and o.top <= point[2]
+    ]
+    return max(under, key=lambda o: o.top) if under else None
+
+
 class Resolver:
     def __init__(self, rules: RuleBase):
         self.rules = rules
@@ -188,7 +201,18 @@ class Resolver:
                 label = objects[target].label()
                 self._ask(res, f"Where should I put the {label}?", f"'{intent.text}' names no destination")
                 return None
-            if destination_ref.origin:
+            if destination_ref.below:
+                here = objects[target].position
+                support = _highest_under((here[0], here[1], objects[target].bottom + 1e-6), target, objects)
+                if support is None:
+                    self._ask(
+                        res, f"Where should I put the {objects[target].label()}?", "nothing under it to put it down on"
+                    )
+                    return None
+                destination = support.id
+                params.update(destination=support.id, placement="on", spot=f"{here[0]:.4f},{here[1]:.4f}")
+                res.reasons.append(f"'down' -> on {support.id}, under where {target} is")
+            elif destination_ref.origin:
                 origin = self.memory.origins.get(target)
                 if origin is None:
                     self._ask(

@@ -52,6 +52,9 @@ class Lexicon:
     purposes: dict[str, tuple[str, ...]] = field(default_factory=dict)
     return_words: frozenset[str] = frozenset()
     alternatives: frozenset[str] = frozenset()
+    corrections: dict[tuple[str, ...], str] = field(default_factory=dict)
+    down_words: frozenset[str] = frozenset()
+    negative_prefixes: tuple[str, ...] = ()
 
     @property
     def generic_nouns(self) -> frozenset[str]:
@@ -188,6 +191,9 @@ _SCHEMA: dict[str, Any] = {
                 "cancel_words",
                 "return_words",
                 "alternatives",
+                "corrections",
+                "down_words",
+                "negative_prefixes",
             )
         },
         "sizes": {"*": {"words": [], "end": ""}},
@@ -397,6 +403,9 @@ def _lexicon(d: dict) -> Lexicon:
         purposes={str(k): tuple(_phrases(d["purposes"], k)) for k in d["purposes"]} if "purposes" in d else {},
         return_words=frozenset(_phrases(d, "return_words")) if "return_words" in d else frozenset(),
         alternatives=frozenset(_phrases(d, "alternatives")) if "alternatives" in d else frozenset(),
+        corrections={_words(p): "instead" for p in _phrases(d, "corrections")} if "corrections" in d else {},
+        down_words=frozenset(_phrases(d, "down_words")) if "down_words" in d else frozenset(),
+        negative_prefixes=tuple(_phrases(d, "negative_prefixes")) if "negative_prefixes" in d else (),
         indefinite_nouns=frozenset(_phrases(articles, "indefinite_nouns"))
         if "indefinite_nouns" in articles
         else frozenset(),

@@ -83,10 +83,11 @@ negations: ["don't", dont, do not, never, not, "doesn't", "cannot", "can't", "no
 # words that carry no meaning for the task (politeness, fillers)
 # ("to" before the verb, as in "I want you to pick up ...", is dropped too)
 fillers: [please, could, would, can, will, you, kindly, robot, just, now, go, ahead, ok, okay, hey, for,
-          i, want, need, like, thanks, thank, "yes", also, carefully, gently, quickly, of, course, first, finally]
+          i, want, need, like, thanks, thank, "yes", also, carefully, gently, quickly, of, course, first, finally,
+          too, as well, again]
 
 # words that mean the person (the scene's `user` point)
-user_words: [me, us, myself, user]
+user_words: [me, us, myself, user, here]
 
 # pronouns that refer back to the previous target inside one instruction
 pronouns: [it, that, them, this one, that one]
@@ -157,3 +158,12 @@ return_words: [back]
 
 # "a fruit that isn't an apple or a banana": words that list alternatives
 alternatives: ["or", nor]
+
+# "pick up the red cup, no, the blue cup": the object after the last of these replaces the one before
+corrections: ["no", sorry, i mean, rather, actually, or rather]
+
+# "put it down": set it on whatever is under it
+down_words: [down]
+
+# "an unhealthy snack", "a non-caffeinated drink": prefixes that negate a yes/no attribute
+negative_prefixes: [un, non-, non]

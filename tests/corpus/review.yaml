@@ -1,0 +1,39 @@
+# Phrasings a reviewer tried that were not in the first corpus, with the behaviour they should get.
+cases:
+  - {text: pick up any cup but the blue one, scene: kitchen, expect: act, targets: [red_cup], tags: [exclusion]}
+  - {text: pick up anything but a cup, scene: kitchen, expect: act, targets: [water_bottle], tags: [exclusion, indefinite]}
+  - {text: pick up a fruit that isn't an apple or a banana, scene: breakfast, expect: act, targets: [orange], tags: [exclusion]}
+  - {text: pick up any cup except the blue one and the red one, scene: breakfast, expect: act, targets: [glass_cup], tags: [exclusion]}
+  - {text: "pick up the apple, don't pick up the banana", scene: breakfast, expect: act, targets: [apple], tags: [negation, multi]}
+  - {text: "pick up the apple, don't pick up the apple", scene: breakfast, expect: ask, tags: [negation, multi]}
+  - {text: bring me an unhealthy snack, scene: breakfast, expect: act, targets: [cookie_box], destination: user, tags: [attribute, negation]}
+  - {text: bring me a non-healthy snack, scene: breakfast, expect: act, targets: [cookie_box], destination: user, tags: [attribute, negation]}
+  - {text: bring me a decaf drink, scene: breakfast, expect: ask, tags: [unknown]}
+  - {text: pick up the red cup qq ww ee, scene: kitchen, expect: ask, tags: [unknown]}
+  - {text: kick the red cup, scene: kitchen, expect: ask, tags: [unknown_verb, spelling]}
+  - {text: lick the red cup, scene: kitchen, expect: ask, tags: [unknown_verb, spelling]}
+  - {text: pack the red cup, scene: kitchen, expect: ask, tags: [unknown_verb, spelling]}
+  - {text: ring me the bottle, scene: kitchen, expect: ask, tags: [unknown_verb, spelling]}
+  - {text: stop, scene: kitchen, expect: ask, tags: [unknown_verb]}
+  - {text: lock the red cup, scene: kitchen, expect: ask, tags: [unknown_verb]}
+  - {text: put the red cup on the tray and the blue cup too, scene: kitchen, expect: act, targets: [red_cup, blue_cup], destination: tray, tags: [multi]}
+  - {text: pick up the first one, scene: kitchen, expect: ask, tags: [ordinal, pronoun]}
+  - {text: pick up the second, scene: kitchen, expect: ask, tags: [ordinal, pronoun]}
+  - {text: "put the blue cup and the red cup on the tray, then bring me the first one", scene: kitchen, expect: act, targets: [blue_cup, red_cup], destination: user, tags: [ordinal, pronoun, multi]}
+  - {text: pick up the cup on my left, scene: breakfast, expect: act, targets: [small_cup], tags: [superlative, user]}
+  - {text: pick up the cup on my right, scene: breakfast, expect: act, targets: [coffee_mug], tags: [superlative, user]}
+  - {text: pick up the cup on your left, scene: breakfast, expect: act, targets: [coffee_mug], tags: [superlative, robot]}
+  - {text: pick up the back cup, scene: breakfast, expect: act, targets: [small_cup], tags: [superlative]}
+  - {text: pick up the front cup, scene: breakfast, expect: ask, tags: [superlative]}
+  - {text: pick up the closer fruit, scene: breakfast, expect: act, targets: [banana], tags: [superlative]}
+  - {text: put a couple of cups on the tray, scene: breakfast, expect: act, targets: [coffee_mug, small_cup], destination: tray, tags: [plural]}
+  - {text: "pick up the red cup, no, the blue cup", scene: kitchen, expect: act, targets: [blue_cup], tags: [correction]}
+  - {text: "grab the apple, sorry, the orange", scene: breakfast, expect: act, targets: [orange], tags: [correction]}
+  - {text: pick up the red cup I mean the blue one, scene: kitchen, expect: act, targets: [blue_cup], tags: [correction, anaphora]}
+  - {text: bring the bottle over here, scene: kitchen, expect: act, targets: [water_bottle], destination: user, tags: [bring]}
+  - {text: pick up the red cup and then put it down, scene: kitchen, expect: act, targets: [red_cup], destination: table, tags: [multi, destination]}
+  - {text: put the red cup on the red cup, scene: kitchen, expect: ask, tags: [destination]}
+  - {text: put the soda on the tray and the knife in the bowl, scene: breakfast, expect: refuse, tags: [multi, safety]}
+  - {text: pick up the cookie box, scene: breakfast, expect: act, targets: [cookie_box], tags: [attribute, plural]}
+  - {text: pick up the box of cookies, scene: breakfast, expect: act, targets: [cookie_box], tags: [attribute]}
+  - {text: pick up the cups and put them on the tray, scene: kitchen, expect: refuse, tags: [plural, pronoun]}  # one gripper
