@@ -394,11 +394,21 @@ def describe_candidates(ids: tuple[str, ...], objects: dict[str, SceneObject]) -
     labels = [o.label() for o in objs]
     if len(set(labels)) == len(labels):
         return [f"the {label}" for label in labels]
-    for describe in (_by_size, _by_support, _by_side):
+    for describe in (_by_attribute, _by_size, _by_support, _by_side):
         phrases = describe(objs, labels, objects)
         if phrases is not None and len(set(phrases)) == len(phrases):
             return phrases
     return [f"the {o.label()} at ({o.position[0]:.2f}, {o.position[1]:.2f})" for o in objs]
+
+
+def _by_attribute(objs: list[SceneObject], labels: list[str], objects: dict[str, SceneObject]) -> list[str] | None:
+    """ "the glass cup or the ceramic cup": a word-valued attribute (material, contents) that differs."""
+    keys = sorted({k for o in objs for k, v in o.attributes.items() if isinstance(v, str)})
+    for key in keys:
+        values = [o.attributes.get(key) for o in objs]
+        if all(isinstance(v, str) for v in values) and len(set(values)) == len(values):
+            return [f"the {o.color + ' ' if o.color else ''}{v} {o.cls}" for v, o in zip(values, objs, strict=True)]
+    return None
 
 
 def _by_size(objs: list[SceneObject], labels: list[str], objects: dict[str, SceneObject]) -> list[str] | None:

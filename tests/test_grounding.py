@@ -88,3 +88,29 @@ def test_candidates_described_by_position_when_labels_match(kitchen):
     assert describe_candidates(("a", "b"), objects) == ["the red cup on the left", "the red cup on the right"]
     kitchen_objects = {o.id: o for o in kitchen.objects}
     assert describe_candidates(("red_cup", "blue_cup"), kitchen_objects) == ["the red cup", "the blue cup"]
+
+
+def test_candidates_described_by_the_attribute_that_differs():
+    scene = _scene(
+        _o("a", "cup", (0.4, 0.0, 0.05), color="white", attributes={"material": "glass"}),
+        _o("b", "cup", (0.4, 0.02, 0.05), color="white", attributes={"material": "ceramic"}),
+    )
+    objects = {o.id: o for o in scene.objects}
+    assert describe_candidates(("b", "a"), objects) == ["the white ceramic cup", "the white glass cup"]
+
+
+def test_candidates_described_by_size_and_support():
+    scene = _scene(
+        _o("tray", "tray", (0.5, 0.3, 0.01), size=(0.3, 0.2, 0.02), color="grey"),
+        _o("big", "cup", (0.4, 0.0, 0.06), size=(0.09, 0.09, 0.12), color="red"),
+        _o("small", "cup", (0.4, -0.2, 0.04), color="red"),
+        _o("on_tray", "cup", (0.5, 0.3, 0.07), color="blue"),
+        _o("on_table", "cup", (0.4, -0.3, 0.05), color="blue"),
+        _o("table", "table", (0.5, 0.0, -0.02), size=(1.0, 1.2, 0.04), color="brown"),
+    )
+    objects = {o.id: o for o in scene.objects}
+    assert describe_candidates(("big", "small"), objects) == ["the big red cup", "the small red cup"]
+    assert describe_candidates(("on_tray", "on_table"), objects) == [
+        "the blue cup on the grey tray",
+        "the blue cup on the brown table",
+    ]
