@@ -58,6 +58,8 @@ class Session:
             memory = Memory.from_dict(last["memory"])
         except (KeyError, TypeError, ValueError) as exc:
             raise BtVlaError(f"{path}: the last line has no readable memory: {exc}") from exc
+        if memory.scene and scene.name and memory.scene != scene.name:
+            raise BtVlaError(f"{path}: this history was recorded on scene '{memory.scene}', not '{scene.name}'")
         return cls(engine, scene, memory, history or path, turn=int(last.get("turn", 0)))
 
     # -- one turn ------------------------------------------------------------------------------

@@ -227,6 +227,7 @@ def _remember(memory: Memory, run: _Run, record: DecisionRecord) -> None:
     """What the next turn needs: the new state if the robot moved, the referents, the open question."""
     world = run.ctx.world
     memory.overrides = {}
+    memory.scene = run.scene.name
     if record.outcome in ("success", "failure"):
         for oid in world.moved:
             memory.origins.setdefault(
@@ -234,6 +235,9 @@ def _remember(memory: Memory, run: _Run, record: DecisionRecord) -> None:
             )
             memory.positions[oid] = tuple(float(v) for v in world.objects[oid].position)
         memory.q = [float(v) for v in world.q]
+        handed = [s.target for s in run.resolution.steps[: len(run.tasks)] if s.destination == "user"]
+        if record.outcome == "success" and handed:
+            memory.given = tuple(dict.fromkeys((*memory.given, *handed)))
         memory.held = world.held.object_id if world.held else None
         memory.held_offset = [float(v) for v in world.held.offset_in_hand] if world.held else None
     if record.targets:

@@ -84,6 +84,8 @@ class Reference:
             return phrase
         if self.definite:
             return f"the {phrase}"
+        if phrase.startswith("other "):
+            return f"an{phrase}"  # "another apple"
         return f"{'an' if phrase[:1] in 'aeiou' else 'a'} {phrase}"
 
 

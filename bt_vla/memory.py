@@ -38,9 +38,15 @@ class Memory:
     last_destination: str | None = None
     pending: Pending | None = None
     overrides: dict[str, str] = field(default_factory=dict)  # reference text -> id, from answers
+    given: tuple[str, ...] = ()  # handed to the person: no longer in the scene
+    scene: str | None = None  # the scene this memory belongs to
 
     def objects_now(self, objects: dict[str, SceneObject]) -> dict[str, SceneObject]:
-        return {k: (o.moved_to(self.positions[k]) if k in self.positions else o) for k, o in objects.items()}
+        return {
+            k: (o.moved_to(self.positions[k]) if k in self.positions else o)
+            for k, o in objects.items()
+            if k not in self.given
+        }
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -53,6 +59,8 @@ class Memory:
             "last_noun": self.last_noun,
             "last_task": self.last_task,
             "last_destination": self.last_destination,
+            "given": list(self.given),
+            "scene": self.scene,
             "pending": None
             if self.pending is None
             else {
@@ -76,6 +84,8 @@ class Memory:
             last_noun=d.get("last_noun"),
             last_task=d.get("last_task"),
             last_destination=d.get("last_destination"),
+            given=tuple(d.get("given") or ()),
+            scene=d.get("scene"),
             pending=None
             if not pending
             else Pending(

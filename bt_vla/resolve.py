@@ -214,6 +214,8 @@ class Resolver:
                 res.reasons.append(f"'down' -> on {support.id}, under where {target} is")
             elif destination_ref.origin:
                 origin = self.memory.origins.get(target)
+                if origin is None and target in {s.target for s in res.steps}:
+                    origin = objects[target].position  # moved by an earlier step of this same instruction
                 if origin is None:
                     self._ask(
                         res,
@@ -317,7 +319,16 @@ class Resolver:
             if not previous:
                 self._ask(res, f"What do you mean by '{ref.text}'?", f"'{ref.text}' refers to nothing said before")
                 return None
-            return previous if ref.plural else previous[-1:]
+            meant = previous if ref.plural else previous[-1:]
+            gone = [i for i in meant if i not in objects]
+            if gone:
+                self._ask(
+                    res,
+                    f"I gave you {' and '.join(gone)}: please put it where I can see it first.",
+                    f"{', '.join(gone)} was handed over and is not in the scene any more",
+                )
+                return None
+            return meant
         if ref.user:
             self._ask(res, "I can't do that to you. Which object do you mean?", "the target refers to the user")
             return None

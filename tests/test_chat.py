@@ -125,3 +125,32 @@ def test_put_it_back_returns_the_object_where_it_stood(engine, kitchen):
     assert turn.reply == "Done: put red_cup on table."
     assert turn.record.final_positions["red_cup"] == pytest.approx(list(kitchen.get("red_cup").position), abs=1e-3)
     assert session.say("put the blue cup back").reply.startswith("The blue cup is where it was")
+
+
+def test_nothing_is_picked_from_under_another_object(engine):
+    breakfast = engine.load_scene(ROOT / "scenes" / "breakfast.yaml")
+    session = Session(engine, breakfast)
+    session.say("put the apple on the tray")
+    assert session.say("put the banana on the apple").reply == "Done: put banana on apple."
+    reply = session.say("pick up the fruit under the banana").reply
+    assert reply == "I won't do that: banana rests on apple; take it off first."
+
+
+def test_what_was_handed_over_is_with_the_person(engine, kitchen):
+    session = Session(engine, kitchen)
+    assert session.say("bring me the red cup").reply == "Done: brought red_cup to you."
+    assert session.say("put it down").reply.startswith("I gave you red_cup")
+    assert "red_cup" not in session.memory.objects_now({o.id: o for o in kitchen.objects})
+
+
+def test_resume_refuses_a_history_of_another_scene(tmp_path):
+    history = tmp_path / "h.jsonl"
+    chat(["pick up the red cup"], "--scene", "kitchen", "--history", str(history))
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "cli.py"), "chat", "--scene", "two_red_cups", "--resume", str(history)],
+        input="",
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 2 and "recorded on scene 'kitchen', not 'two_red_cups'" in proc.stderr

@@ -96,6 +96,12 @@ class Graspable(Leaf):
             detail = f"{obj.id} ({obj.cls}) is fixed furniture or a surface and cannot be picked up"
             self.ctx.check("graspable", False, detail)
             return self.fail(detail)
+        held = self.ctx.world.held.object_id if self.ctx.world.held else None
+        on_top = [o.id for o in self.ctx.world.objects.values() if o.id not in (obj.id, held) and _supports(obj, o)]
+        if on_top:  # lifting it would leave them in the air, or drop them
+            detail = f"{', '.join(on_top)} rests on {obj.id}; take {'it' if len(on_top) == 1 else 'them'} off first"
+            self.ctx.check("graspable", False, detail)
+            return self.fail(detail)
         self.ctx.check("graspable", True, f"{obj.id} is movable")
         return self.succeed(f"{obj.id} is movable")
 

@@ -37,3 +37,5 @@ cases:
   - {text: pick up the cookie box, scene: breakfast, expect: act, targets: [cookie_box], tags: [attribute, plural]}
   - {text: pick up the box of cookies, scene: breakfast, expect: act, targets: [cookie_box], tags: [attribute]}
   - {text: pick up the cups and put them on the tray, scene: kitchen, expect: refuse, tags: [plural, pronoun]}  # one gripper
+  - {text: put the red cup on the tray and then put it back, scene: kitchen, expect: act, targets: [red_cup], destination: table, tags: [multi, destination]}
+  - {text: pick up the red cup and put it back, scene: kitchen, expect: act, targets: [red_cup], destination: table, tags: [multi, destination]}
