@@ -276,6 +276,9 @@ def _nodes(args: argparse.Namespace) -> int:
             flag = "required" if param.required else "optional"
             choices = f" one of {', '.join(param.choices)};" if param.choices else ""
             print(f"    {pname}: {param.type}, {flag};{choices} {param.doc}")
+    print("subtree  [include]  Run another tree file in place, with its parameters.")
+    print("    tree: str, required; the name of the tree file (without .yaml)")
+    print("    params: mapping, optional; values for the called tree's parameters ($param references allowed)")
     return 0
 
 

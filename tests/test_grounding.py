@@ -114,3 +114,24 @@ def test_candidates_described_by_size_and_support():
         "the blue cup on the grey tray",
         "the blue cup on the brown table",
     ]
+
+
+def test_relation_under_and_between(grounder, rules):
+    from bt_vla.parser import parse, scene_vocabulary
+
+    scene = _scene(
+        _o("shelf", "shelf", (0.5, 0.2, 0.30), size=(0.3, 0.2, 0.02)),
+        _o("cup_under", "cup", (0.5, 0.2, 0.05)),
+        _o("cup_free", "cup", (0.5, -0.25, 0.05)),
+        _o("apple", "apple", (0.3, -0.1, 0.04)),
+        _o("bottle", "bottle", (0.7, -0.1, 0.1)),
+        _o("cup_between", "cup", (0.5, -0.1, 0.05)),
+    )
+    vocab = scene_vocabulary(scene.objects)
+    for text, expected in [
+        ("pick up the cup under the shelf", "cup_under"),
+        ("pick up the cup beneath the shelf", "cup_under"),
+        ("pick up the cup between the apple and the bottle", "cup_between"),
+    ]:
+        ref = parse(text, rules, vocab).steps[0].target
+        assert grounder.ground(ref, scene).chosen == expected, text
