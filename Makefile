@@ -29,6 +29,7 @@ test: install-dev lint
 
 bench: install
 	$(BIN)/python bench/decision_latency.py
+	$(BIN)/python bench/language_accuracy.py
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info .pytest_cache .ruff_cache
