@@ -54,9 +54,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     run.add_argument("instruction", help='what the robot should do, e.g. "pick up the red cup"')
     run.add_argument("--scene", required=True, help="scene file (YAML/JSON) or a bundled scene name (kitchen)")
-    run.add_argument("--robot", help="robot config name (panda) or path; default: the scene's robot, else panda")
-    run.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
-    run.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
+    _engine_options(run)
     run.add_argument("--json", action="store_true", help="print the decision record as JSON (stdout holds only it)")
     run.add_argument("--trace", action="store_true", help="add the tick-by-tick trace to the summary")
     run.add_argument("--debug", action="store_true", help="show Python tracebacks for internal errors")
@@ -75,9 +73,7 @@ def _parser() -> argparse.ArgumentParser:
         "'the second', or 'never mind'. End with Ctrl-D (or 'quit').",
     )
     chat.add_argument("--scene", required=True, help="scene file or bundled scene name")
-    chat.add_argument("--robot", help="robot config name or path")
-    chat.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
-    chat.add_argument("--trees", metavar="DIR", help="folder of behaviour trees")
+    _engine_options(chat)
     chat.add_argument("--history", metavar="FILE", help="append every turn (with the memory) to this JSON-lines file")
     chat.add_argument("--resume", metavar="FILE", help="continue the conversation recorded in this history file")
     chat.add_argument("--json", action="store_true", help="print each turn as a JSON line instead of text")
@@ -94,6 +90,13 @@ def _parser() -> argparse.ArgumentParser:
     nodes = sub.add_parser("nodes", help="list the node types trees may use, with their parameters")
     nodes.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
     return p
+
+
+def _engine_options(parser: argparse.ArgumentParser) -> None:
+    """The options that configure an Engine, shared by run and chat."""
+    parser.add_argument("--robot", help="robot config name (panda) or path; default: the scene's robot, else panda")
+    parser.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
+    parser.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
 
 
 def _version() -> str:

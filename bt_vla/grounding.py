@@ -427,16 +427,25 @@ def _by_support(objs: list[SceneObject], labels: list[str], objects: dict[str, S
     return [f"the {label} on the {s.label() if s else ''}" for label, s in zip(labels, supports, strict=True)]
 
 
-def _support_of(obj: SceneObject, objects: dict[str, SceneObject]) -> SceneObject | None:
-    below = [
+def surface_under(
+    x: float, y: float, below_z: float, objects: dict[str, SceneObject], exclude: str | None = None
+) -> SceneObject | None:
+    """The highest object whose footprint holds (x, y) and whose top is at or below ``below_z``."""
+    under = [
         o
         for o in objects.values()
-        if o.id != obj.id
-        and abs(obj.bottom - o.top) <= _ON_TOLERANCE_M
-        and abs(obj.position[0] - o.position[0]) <= o.size[0] / 2
-        and abs(obj.position[1] - o.position[1]) <= o.size[1] / 2
+        if o.id != exclude
+        and abs(x - o.position[0]) <= o.size[0] / 2
+        and abs(y - o.position[1]) <= o.size[1] / 2
+        and o.top <= below_z
     ]
-    return max(below, key=lambda o: o.top) if below else None
+    return max(under, key=lambda o: o.top) if under else None
+
+
+def _support_of(obj: SceneObject, objects: dict[str, SceneObject]) -> SceneObject | None:
+    """What directly carries ``obj`` (its bottom on that object's top), if anything."""
+    found = surface_under(obj.position[0], obj.position[1], obj.bottom + _ON_TOLERANCE_M, objects, exclude=obj.id)
+    return found if found is not None and obj.bottom - found.top <= _ON_TOLERANCE_M else None
 
 
 def _by_side(objs: list[SceneObject], labels: list[str], objects: dict[str, SceneObject]) -> list[str] | None:

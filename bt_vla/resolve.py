@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
-from bt_vla.grounding import Grounder, Grounding, describe_candidates, join_or
+from bt_vla.grounding import Grounder, Grounding, describe_candidates, join_or, surface_under
 from bt_vla.intent import Intent, ParsedInstruction, Reference
 from bt_vla.memory import Memory
 from bt_vla.rulebase import RuleBase
@@ -51,33 +51,6 @@ def _what_i_see(objects: dict[str, SceneObject]) -> str:
 def _verbs(rules: RuleBase) -> str:
     names = [t.replace("_", " ") for t in rules.tasks]
     return ", ".join(names[:-1]) + " or " + names[-1] if len(names) > 1 else "".join(names)
-
-
-def _support_under(point: tuple[float, ...], obj: SceneObject, objects: dict[str, SceneObject]) -> SceneObject | None:
-    """The object whose top was under ``obj`` when its centre stood at ``point``."""
-    bottom = point[2] - obj.size[2] / 2
-    below = [
-        o
-        for o in objects.values()
-        if o.id != obj.id
-        and abs(point[0] - o.position[0]) <= o.size[0] / 2
-        and abs(point[1] - o.position[1]) <= o.size[1] / 2
-        and o.top <= bottom + 0.03
-    ]
-    return max(below, key=lambda o: o.top) if below else None
-
-
-def _highest_under(point: tuple[float, ...], target: str, objects: dict[str, SceneObject]) -> SceneObject | None:
-    """The highest surface under ``point`` (in the table plane), for "put it down"."""
-    under = [
-        o
-        for o in objects.values()
-        if o.id != target
-        and abs(point[0] - o.position[0]) <= o.size[0] / 2
-        and abs(point[1] - o.position[1]) <= o.size[1] / 2
-        and o.top <= point[2]
-    ]
-    return max(under, key=lambda o: o.top) if under else None
 
 
 class Resolver:
@@ -203,7 +176,7 @@ class Resolver:
                 return None
             if destination_ref.below:
                 here = objects[target].position
-                support = _highest_under((here[0], here[1], objects[target].bottom + 1e-6), target, objects)
+                support = surface_under(here[0], here[1], objects[target].bottom + 1e-6, objects, exclude=target)
                 if support is None:
                     self._ask(
                         res, f"Where should I put the {objects[target].label()}?", "nothing under it to put it down on"
@@ -223,7 +196,8 @@ class Resolver:
                         f"{target} has not been moved in this conversation",
                     )
                     return None
-                support = _support_under(origin, objects[target], objects)
+                bottom = origin[2] - objects[target].size[2] / 2
+                support = surface_under(origin[0], origin[1], bottom + 0.03, objects, exclude=target)
                 if support is None:
                     self._ask(
                         res,
