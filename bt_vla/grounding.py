@@ -452,26 +452,14 @@ def _by_side(objs: list[SceneObject], labels: list[str], objects: dict[str, Scen
     ys = [o.position[1] for o in objs]
     xs = [o.position[0] for o in objs]
     spread_y, spread_x = max(ys) - min(ys), max(xs) - min(xs)
-    phrases = []
-    for o, label in zip(objs, labels, strict=True):
-        if spread_y >= spread_x:
-            where = (
-                "on the left"
-                if o.position[1] == max(ys)
-                else "on the right"
-                if o.position[1] == min(ys)
-                else "in the middle"
-            )
-        else:
-            where = (
-                "at the front"
-                if o.position[0] == min(xs)
-                else "at the back"
-                if o.position[0] == max(xs)
-                else "in the middle"
-            )
-        phrases.append(f"the {label} {where}")
-    return phrases
+    # the axis they spread along; y grows to the robot's left, x away from it
+    axis, low, high = (1, "on the right", "on the left") if spread_y >= spread_x else (0, "at the front", "at the back")
+    values = [o.position[axis] for o in objs]
+
+    def where(v: float) -> str:
+        return high if v == max(values) else low if v == min(values) else "in the middle"
+
+    return [f"the {label} {where(v)}" for label, v in zip(labels, values, strict=True)]
 
 
 def join_or(phrases: list[str]) -> str:

@@ -7,6 +7,7 @@ values), so "pick up the anvil" parses even though no list names anvils.
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
@@ -76,6 +77,7 @@ class _Parser:
         self.negations = {phrase: "not" for phrase in self.lex.negations}
         self.spatial = {k: v for k, v in self.lex.prepositions.items() if v != "to"}
 
+    @functools.cached_property
     def normalizer(self) -> WordNormalizer:
         noun_words = {w for phrase in self.nouns for w in phrase}
         known = self.lex.known_words() | noun_words | set(self.adjectives) | {"to", "from", "of", "with"}
@@ -437,14 +439,28 @@ class PluralWord(str):
     __slots__ = ()
 
 
+_PARSERS: dict[tuple[int, Vocabulary], _Parser] = {}
+
+
+def _parser_for(rules: RuleBase, vocabulary: Vocabulary) -> _Parser:
+    """The phrase tables depend only on the rule base and the scene's words: build them once per pair."""
+    key = (id(rules), vocabulary)
+    parser = _PARSERS.get(key)
+    if parser is None or parser.rules is not rules:  # an id can be reused after a rule base is freed
+        if len(_PARSERS) >= 32:
+            _PARSERS.pop(next(iter(_PARSERS)))
+        parser = _PARSERS[key] = _Parser(rules, vocabulary)
+    return parser
+
+
 def parse(text: str, rules: RuleBase, vocabulary: Vocabulary | None = None) -> ParsedInstruction:
     """Parse an instruction into steps; never guesses a verb it does not know."""
     if not isinstance(text, str) or not text.strip():
         raise InstructionError("the instruction is empty; say what the robot should do, e.g. 'pick up the red cup'")
     if len(text) > _MAX_INSTRUCTION_CHARS:
         raise InstructionError(f"the instruction is {len(text)} characters long; the limit is {_MAX_INSTRUCTION_CHARS}")
-    parser = _Parser(rules, vocabulary)
-    tokens, plurals, repairs = parser.normalizer().normalize(tokenize(text))
+    parser = _parser_for(rules, vocabulary or Vocabulary())
+    tokens, plurals, repairs = parser.normalizer.normalize(tokenize(text))
     tokens = [PluralWord(t) if i in plurals else t for i, t in enumerate(tokens)]
     steps = [intent for seg in parser.split_steps(tokens) for intent in parser.step(seg)]
     steps = steps or [Intent(text, None, None, None, None)]
