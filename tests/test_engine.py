@@ -140,34 +140,16 @@ def test_fixed_and_oversized_objects_refuse(engine, kitchen):
 
 
 def test_crowded_destination_refuses_for_clearance(engine):
-    s = scene_from_dict(
-        {
-            "objects": [
-                {
-                    "id": "cup",
-                    "class": "cup",
-                    "position": [0.45, 0.1, 0.05],
-                    "size": [0.07, 0.07, 0.1],
-                    "confidence": 0.95,
-                },
-                {
-                    "id": "tray",
-                    "class": "tray",
-                    "position": [0.5, -0.2, 0.01],
-                    "size": [0.12, 0.12, 0.02],  # a small tray: no spot on it is clear of the jar
-                    "confidence": 0.95,
-                    "fixed": True,
-                },
-                {
-                    "id": "jar",
-                    "class": "jar",
-                    "position": [0.5, -0.2, 0.07],
-                    "size": [0.06, 0.06, 0.1],
-                    "confidence": 0.95,
-                },
-            ]
-        }
-    )
+    tray = {
+        "id": "tray",
+        "class": "tray",
+        "position": [0.5, -0.2, 0.01],
+        "confidence": 0.95,
+        "fixed": True,
+        "size": [0.12, 0.12, 0.02],
+    }  # a small tray: no spot on it is clear of the jar
+    jar = {"id": "jar", "class": "jar", "position": [0.5, -0.2, 0.07], "size": [0.06, 0.06, 0.1], "confidence": 0.95}
+    s = cup_scene(tray, jar, id="cup", position=[0.45, 0.1, 0.05])
     r = engine.run("put the cup on the tray", s)
     assert r.decision == "safety_error"
     assert r.safety[0]["check"] == "clearance" and "jar" in r.safety[0]["detail"]

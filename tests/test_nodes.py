@@ -44,16 +44,22 @@ def tick(root, ctx):
     ctx.world.clock.advance()
 
 
-def test_estop_mid_motion_halts_the_running_child_in_the_same_tick(engine, kitchen):
+def pick_up_until_running(engine, kitchen, path):
+    """A pick_up tree ticked until the node at ``path`` is running: (ctx, root, nodes by path)."""
     ctx = make_ctx(engine, kitchen)
     root = TreeLibrary(TREES).build("pick_up", ctx, {"target": "red_cup"})
     nodes = {n.path: n for n in root.iterate()}
-    move = nodes["pick_up/move_to[pre_grasp]"]
-    for _ in range(50):
+    for _ in range(100):
         tick(root, ctx)
-        if move.status == Status.RUNNING:
+        if nodes[path].status == Status.RUNNING:
             break
-    assert move.status == Status.RUNNING
+    assert nodes[path].status == Status.RUNNING
+    return ctx, root, nodes
+
+
+def test_estop_mid_motion_halts_the_running_child_in_the_same_tick(engine, kitchen):
+    ctx, root, nodes = pick_up_until_running(engine, kitchen, "pick_up/move_to[pre_grasp]")
+    move = nodes["pick_up/move_to[pre_grasp]"]
     q_before = ctx.world.q.copy()
     ctx.world.estop = True
     tick(root, ctx)
@@ -67,14 +73,8 @@ def test_estop_mid_motion_halts_the_running_child_in_the_same_tick(engine, kitch
 
 
 def test_payload_guard_fires_after_grasp(engine, kitchen):
-    ctx = make_ctx(engine, kitchen)
-    root = TreeLibrary(TREES).build("pick_up", ctx, {"target": "red_cup"})
-    nodes = {n.path: n for n in root.iterate()}
+    ctx, root, nodes = pick_up_until_running(engine, kitchen, "pick_up/lift")
     lift = nodes["pick_up/lift"]
-    for _ in range(100):
-        tick(root, ctx)
-        if lift.status == Status.RUNNING:
-            break
     held = ctx.world.objects["red_cup"]
     object.__setattr__(held, "weight", 9.0)  # the perception under-estimated: the load cell says 9 kg
     tick(root, ctx)
