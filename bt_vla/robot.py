@@ -30,6 +30,7 @@ _CONFIG_KEYS = {
     "base",
     "shoulder",
     "reach_m",
+    "tool_frame",
 }
 
 
@@ -54,6 +55,7 @@ class RobotConfig:
     shoulder: tuple[float, float, float]
     reach_m: float
     source: str
+    tool_frame: tuple[str, str, tuple[float, ...]] | None = None  # (name, parent frame, xyz [+ rpy])
 
 
 def pose_from_xyz_rpy(values: tuple[float, ...] | list[float]) -> pin.SE3:
@@ -67,7 +69,9 @@ class Robot:
 
     def __init__(self, config: RobotConfig, base: pin.SE3 | None = None):
         self.config = config
-        self.full_model, self.model = _models(str(config.urdf), str(config.srdf or ""), config.lock_joints)
+        self.full_model, self.model = _models(
+            str(config.urdf), str(config.srdf or ""), config.lock_joints, config.tool_frame
+        )
         self.data = self.model.createData()
         if not self.model.existFrame(config.end_effector):
             frames = [f.name for f in self.model.frames]
@@ -130,11 +134,20 @@ def reference_configurations(model: pin.Model) -> dict[str, np.ndarray]:
 
 
 @functools.lru_cache(maxsize=8)
-def _models(urdf: str, srdf: str, lock_joints: tuple[str, ...]) -> tuple[pin.Model, pin.Model]:
+def _models(
+    urdf: str, srdf: str, lock_joints: tuple[str, ...], tool_frame: tuple[str, str, tuple[float, ...]] | None
+) -> tuple[pin.Model, pin.Model]:
     try:
         full = pin.buildModelFromUrdf(urdf)
     except (RuntimeError, ValueError) as exc:
         raise RobotConfigError(f"{urdf}: not a URDF Pinocchio can read: {exc}") from exc
+    if tool_frame is not None:
+        name, parent, offset = tool_frame
+        if not full.existFrame(parent):
+            raise RobotConfigError(f"tool_frame: parent {parent!r} is not a frame of {Path(urdf).name}")
+        parent_frame = full.frames[full.getFrameId(parent)]
+        placement = parent_frame.placement * pose_from_xyz_rpy(offset)
+        full.addFrame(pin.Frame(name, parent_frame.parentJoint, full.getFrameId(parent), placement, pin.OP_FRAME))
     if srdf:
         try:
             pin.loadReferenceConfigurations(full, srdf, False)
@@ -195,6 +208,15 @@ def load_robot_config(name_or_path: str | Path) -> RobotConfig:
             raise RobotConfigError(f"{where(node, key)}: {key}: must be a positive number, got {value!r}")
         return float(value)
 
+    tool_frame = None
+    if "tool_frame" in d:
+        tf = d["tool_frame"]
+        if not isinstance(tf, dict) or not isinstance(tf.get("name"), str) or not isinstance(tf.get("parent"), str):
+            raise RobotConfigError(f"{where(d, 'tool_frame')}: tool_frame: needs 'name', 'parent' and 'xyz' [+ 'rpy']")
+        offset = tf.get("xyz", [0.0, 0.0, 0.0]) + tf.get("rpy", [0.0, 0.0, 0.0])
+        if len(offset) != 6 or not all(isinstance(v, int | float) and math.isfinite(v) for v in offset):
+            raise RobotConfigError(f"{where(tf)}: tool_frame: xyz and rpy must be 3 finite numbers each")
+        tool_frame = (tf["name"], tf["parent"], tuple(float(v) for v in offset))
     if not isinstance(home, str) and not (isinstance(home, list) and all(isinstance(v, int | float) for v in home)):
         raise RobotConfigError(f"{where(d, 'home')}: home: must be an SRDF group_state name or a list of joint values")
     try:
@@ -215,6 +237,7 @@ def load_robot_config(name_or_path: str | Path) -> RobotConfig:
             shoulder=numbers("shoulder", (3,), [0.0, 0.0, 0.0]),  # type: ignore[arg-type]
             reach_m=positive(d, "reach_m"),
             source=str(path),
+            tool_frame=tool_frame,
         )
     except (TypeError, ValueError) as exc:
         raise RobotConfigError(f"{path}: {exc}") from exc

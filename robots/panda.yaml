@@ -14,4 +14,4 @@ home: default                    # an SRDF group_state, or a list of arm joint v
 lock_joints: [panda_finger_joint1, panda_finger_joint2]   # held fixed during IK
 base: [0.0, 0.0, 0.0]            # default placement in the scene frame (xyz [+ rpy]); scenes may override
 shoulder: [0.0, 0.0, 0.333]      # centre of the reach sphere, base frame
-reach_m: 0.855                   # the hand cannot get further than this from the shoulder
+reach_m: 0.95                    # no hand pose is further than this from the shoulder (sum of the link offsets: 0.948 m)

@@ -73,7 +73,7 @@ def test_out_of_reach_refuses_with_the_reason(engine):
     r = engine.run("pick up the red cup", scene(engine, "out_of_reach"))
     assert r.decision == "safety_error" and r.exit_code == 4
     (failed,) = [c for c in r.safety if not c["passed"]]
-    assert failed["check"] == "reachable" and "beyond the 0.855 m reach of panda" in failed["detail"]
+    assert failed["check"] == "reachable" and "beyond the 0.950 m reach of panda" in failed["detail"]
     assert not any(p["action"] == "move_to" for p in r.plan)
 
 

@@ -75,7 +75,7 @@ def test_unknown_robot_is_a_clear_error():
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        (("reach_m: 0.855", "reach_m: .nan"), "reach_m: must be a positive number"),
+        (("reach_m: 0.95 ", "reach_m: .nan "), "reach_m: must be a positive number"),
         (("shoulder: [0.0, 0.0, 0.333]", "shoulder: [0, 0]"), "shoulder: must be 3 finite numbers"),
         (("home: default", "home: [9, 9, 9, 9, 9, 9, 9]"), "is outside the joint limits"),
         (("max_opening_m: 0.08", "max_opening_m: -0.08"), "max_opening_m: must be a positive number"),

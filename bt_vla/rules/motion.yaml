@@ -9,8 +9,8 @@ grasp:
 
 ik:
   tolerance: 1.0e-6       # pose error norm (log6) that counts as solved
-  max_iterations: 80
-  restarts: 8             # random restarts after the seeded attempt
+  max_iterations: 30      # per descent; a descent that stops improving is cut short anyway
+  restarts: 30            # restarts (spread over the joint box) after the seeded attempt
   time_budget_ms: 0       # per pose; 0 = bounded by the restart count only, so runs are reproducible
   seed: 7                 # RNG seed of the restarts, so runs are deterministic
 
