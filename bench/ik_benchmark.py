@@ -22,14 +22,14 @@ import pinocchio as pin
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from bt_vla.kinematics import IKSolver, fk_sample_targets
-from bt_vla.robot import load_robot
+from bt_vla.robot import load_arm
 
 # TRAC-IK's README, same method, 5 ms budget (its own machine): solve rate and mean time
 TRAC_IK = {"panda": (0.9988, 0.37), "ur5": (0.9917, 0.37)}
 
 
 def run(robot_name: str, samples: int, budget_ms: float, seed_kind: str, position_only: bool) -> dict[str, float]:
-    robot = load_robot(robot_name)
+    robot = load_arm(robot_name)
     solver = IKSolver(robot, tolerance=1e-6, restarts=1_000_000, time_budget_ms=budget_ms, seed=1)
     rng = np.random.default_rng(42)
     targets = fk_sample_targets(robot, samples, rng)

@@ -13,7 +13,6 @@ import numpy as np
 import pinocchio as pin
 
 from bt_vla.confidence import Confidence
-from bt_vla.grasp import GraspCandidate
 from bt_vla.kinematics import IKSolver
 from bt_vla.rulebase import RuleBase
 from bt_vla.world import World
@@ -25,17 +24,19 @@ class PoseSolution:
     q: np.ndarray
     error: float
     object_id: str | None = None
+    arm: str | None = None  # which arm's joints ``q`` are
+    base: pin.SE3 | None = None  # where the base must stand for ``q`` to reach ``pose`` (None: where it is)
 
 
 @dataclass
 class RunContext:
     world: World
     rules: RuleBase
-    solver: IKSolver
+    solvers: dict[str, IKSolver]  # per arm name
     confidence: Confidence | None = None
     bindings: dict[str, str] = field(default_factory=dict)
     poses: dict[str, PoseSolution] = field(default_factory=dict)
-    grasps: dict[str, tuple[tuple[float, ...], GraspCandidate, str, tuple[str, ...]]] = field(default_factory=dict)
+    grasps: dict[str, tuple[tuple[float, ...], Any]] = field(default_factory=dict)  # id -> (position, GraspPlan)
     place_goals: dict[str, np.ndarray] = field(default_factory=dict)
     plan: list[dict[str, Any]] = field(default_factory=list)
     safety: list[dict[str, Any]] = field(default_factory=list)
@@ -47,6 +48,14 @@ class RunContext:
     requires_confirmation: bool = False
     ik_ms: float = 0.0
     tick: int = 0
+
+    planned_base: pin.SE3 | None = None  # where a mobile base must drive before the arm moves
+    base_reason: str | None = None
+
+    @property
+    def solver(self) -> IKSolver:
+        """The IK solver of the arm in use."""
+        return self.solvers[self.world.arm.arm_name]
 
     def bound(self, symbol: str) -> str:
         if symbol not in self.bindings:

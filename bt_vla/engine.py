@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import py_trees
 from py_trees.common import Status
 
@@ -24,7 +25,7 @@ from bt_vla.memory import Memory, Pending
 from bt_vla.parser import parse, scene_vocabulary
 from bt_vla.record import DecisionRecord
 from bt_vla.resolve import Resolution, Resolver
-from bt_vla.robot import Robot, load_robot
+from bt_vla.robot import Robot, load_robot, pose_from_xyz_rpy
 from bt_vla.rulebase import RuleBase, load_rules
 from bt_vla.scene import Scene, load_scene, scene_from_dict
 from bt_vla.tree_loader import TreeLibrary
@@ -45,7 +46,7 @@ class Engine:
         self.library = TreeLibrary(trees_dir)
         self.robot_override = robot
         self.resolver = Resolver(self.rules)
-        self._robots: dict[tuple, tuple[Robot, IKSolver]] = {}
+        self._robots: dict[tuple, tuple[Robot, dict[str, IKSolver]]] = {}
 
     def load_scene(self, path: str | Path) -> Scene:
         return load_scene(path, fixed_classes=self.rules.lexicon.fixed_classes)
@@ -55,14 +56,18 @@ class Engine:
         deciding which classes are fixed when an object does not say."""
         return scene_from_dict(data, source=source, fixed_classes=self.rules.lexicon.fixed_classes)
 
-    def robot_for(self, scene: Scene) -> tuple[Robot, IKSolver]:
+    def robot_for(self, scene: Scene) -> tuple[Robot, dict[str, IKSolver]]:
+        """The robot the scene names (or ``--robot``), placed at the scene's base, with one IK solver per arm."""
         name = self.robot_override or scene.robot_name or DEFAULT_ROBOT
         key = (name, scene.robot_base)
         if key not in self._robots:
-            robot = load_robot(name, scene.robot_base if scene.robot_name or any(scene.robot_base) else None)
+            robot = load_robot(name, scene.robot_base)
             m = self.rules.motion
-            solver = IKSolver(robot, m.ik_tolerance, m.ik_max_iterations, m.ik_restarts, m.ik_time_budget_ms, m.ik_seed)
-            self._robots[key] = (robot, solver)
+            solvers = {
+                arm_name: IKSolver(arm, m.ik_tolerance, m.ik_max_iterations, m.ik_restarts, m.ik_time_budget_ms, m.ik_seed)
+                for arm_name, arm in robot.arms.items()
+            }
+            self._robots[key] = (robot, solvers)
         return self._robots[key]
 
     def run(self, instruction: str, scene: Scene, memory: Memory | None = None) -> DecisionRecord:
@@ -71,7 +76,7 @@ class Engine:
         py_trees.blackboard.Blackboard.clear()  # nothing of ours lives there; clear anyone else's too
         timing: dict[str, float] = {}
         t_model = time.perf_counter()
-        robot, solver = self.robot_for(scene)
+        robot, solvers = self.robot_for(scene)
         t0 = time.perf_counter()
         if t0 - t_model > 1e-3:
             timing["model_load"] = (t0 - t_model) * 1e3
@@ -87,7 +92,7 @@ class Engine:
         timing["ground"] = (t2 - t1) * 1e3
 
         confidence = self._confidence(parsed.language_confidence, resolution, world)
-        ctx = RunContext(world=world, rules=self.rules, solver=solver, confidence=confidence)
+        ctx = RunContext(world=world, rules=self.rules, solvers=solvers, confidence=confidence)
         ctx.reasons.extend(resolution.reasons)
         run = _Run(instruction, scene, robot, parsed, resolution, confidence, ctx, resolution.question)
         if run.question is None and confidence.overall < self.rules.thresholds.low:
@@ -215,6 +220,10 @@ class _Run:
 def _restore(world: World, memory: Memory) -> None:
     """Put the world where the conversation left it."""
     world.objects = memory.objects_now(world.objects)
+    if memory.base is not None and len(memory.base) == 6:
+        world.robot.set_base(pose_from_xyz_rpy(memory.base))
+    if memory.arm in world.robot.arms:
+        world.use_arm(world.robot.arms[memory.arm])
     q = memory.q_array()
     if q is not None and q.shape == world.q.shape:
         world.q = q
@@ -235,6 +244,9 @@ def _remember(memory: Memory, run: _Run, record: DecisionRecord) -> None:
             )
             memory.positions[oid] = tuple(float(v) for v in world.objects[oid].position)
         memory.q = [float(v) for v in world.q]
+        memory.arm = world.arm.arm_name
+        base = world.robot.base
+        memory.base = [*map(float, base.translation), *map(float, pin.rpy.matrixToRpy(base.rotation))]
         handed = [s.target for s in run.resolution.steps[: len(run.tasks)] if s.destination == "user"]
         if record.outcome == "success" and handed:
             memory.given = tuple(dict.fromkeys((*memory.given, *handed)))

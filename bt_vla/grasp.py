@@ -1,8 +1,13 @@
 """Where the hand goes: grasp candidates for an object box, and place / hand-over poses for a held one.
 
-All poses are for the end-effector frame in the scene frame. A top grasp points the tool z axis down
-(-z of the scene) and closes the fingers along the tool y axis, which is laid along one of the object's
-horizontal box axes: the narrower one first, so the widest range of objects fits the gripper.
+All poses are for the end-effector frame in the scene frame: the tool z axis is the approach direction
+and the fingers close along the tool y axis. Candidate families, in the rule base's order:
+
+- ``top``: z points down, fingers along one of the box's horizontal axes (narrower first, so the widest
+  range of objects fits), each in both finger orientations;
+- ``top_rotated``: the same, rotated 45 degrees about the vertical (between the box axes);
+- ``side``: the hand level, coming at the object from the shoulder's side (straight, and 45 degrees to
+  either side), fingers closing horizontally at the object's middle height.
 """
 
 from __future__ import annotations
@@ -38,32 +43,71 @@ class GraspCandidate:
         return {"pre_grasp": self.pre_grasp, "grasp": self.grasp, "lift": self.lift}
 
 
-def grasp_candidates(obj: SceneObject, motion: Motion, max_opening: float, margin: float) -> list[GraspCandidate]:
-    """Top grasps closing along y and along x (both finger orientations each), narrower extent first."""
+def side_rotation(approach: np.ndarray) -> np.ndarray:
+    """Rotation whose z axis is the horizontal ``approach`` and whose y axis is horizontal too (fingers
+    close sideways); x = y × z then points straight down."""
+    dx, dy = float(approach[0]), float(approach[1])
+    norm = (dx * dx + dy * dy) ** 0.5
+    dx, dy = dx / norm, dy / norm
+    return np.array([[0.0, -dy, dx], [0.0, dx, dy], [-1.0, 0.0, 0.0]])
+
+
+def _extent(obj: SceneObject, axis: np.ndarray) -> float:
+    """The box's width along a horizontal direction (the gap the fingers must open to)."""
+    return abs(float(axis[0])) * obj.size[0] + abs(float(axis[1])) * obj.size[1]
+
+
+def grasp_candidates(
+    obj: SceneObject,
+    motion: Motion,
+    max_opening: float,
+    margin: float,
+    shoulder: np.ndarray | None = None,
+) -> list[GraspCandidate]:
+    """Every candidate of the rule base's families, in order (side grasps need the ``shoulder``)."""
     centre = np.array(obj.position)
-    depth = min(motion.finger_depth_m, obj.size[2] / 2.0)
-    grasp_point = np.array([centre[0], centre[1], obj.top - depth])
-    axes = [
-        ("y", np.array([0.0, -1.0, 0.0]), obj.size[1]),
-        ("x", np.array([1.0, 0.0, 0.0]), obj.size[0]),
-    ]
-    axes.sort(key=lambda a: a[2])
+    up = np.array([0.0, 0.0, 1.0])
     candidates = []
-    for axis_name, axis, width in axes:
-        for flip, sign in (("", 1.0), ("_flipped", -1.0)):
-            rotation = top_down_rotation(sign * axis)
-            grasp = pin.SE3(rotation, grasp_point)
-            up = np.array([0.0, 0.0, 1.0])
-            candidates.append(
-                GraspCandidate(
-                    name=f"top_{axis_name}{flip}",
-                    width=width,
-                    fits=width + margin <= max_opening,
-                    pre_grasp=pin.SE3(rotation, grasp_point + motion.approach_m * up),
-                    grasp=grasp,
-                    lift=pin.SE3(rotation, grasp_point + motion.lift_m * up),
-                )
+
+    def add(name: str, rotation: np.ndarray, point: np.ndarray, approach: np.ndarray, width: float) -> None:
+        candidates.append(
+            GraspCandidate(
+                name=name,
+                width=width,
+                fits=width + margin <= max_opening,
+                pre_grasp=pin.SE3(rotation, point - motion.approach_m * approach),
+                grasp=pin.SE3(rotation, point),
+                lift=pin.SE3(rotation, point + motion.lift_m * up),
             )
+        )
+
+    depth = min(motion.finger_depth_m, obj.size[2] / 2.0)
+    top_point = np.array([centre[0], centre[1], obj.top - depth])
+    down = -up
+    for family in motion.grasp_families:
+        if family == "top":
+            axes = [("y", np.array([0.0, -1.0, 0.0])), ("x", np.array([1.0, 0.0, 0.0]))]
+            axes.sort(key=lambda a: _extent(obj, a[1]))
+        elif family == "top_rotated":
+            r = 0.5**0.5
+            axes = [("r45", np.array([r, r, 0.0])), ("r135", np.array([-r, r, 0.0]))]
+            axes.sort(key=lambda a: _extent(obj, a[1]))
+        else:
+            axes = []
+        for axis_name, axis in axes:
+            for flip, sign in (("", 1.0), ("_flipped", -1.0)):
+                add(f"top_{axis_name}{flip}", top_down_rotation(sign * axis), top_point, down, _extent(obj, axis))
+        if family == "side" and shoulder is not None:
+            toward = centre[:2] - np.asarray(shoulder)[:2]
+            if float(np.hypot(*toward)) < 1e-6:
+                continue
+            base_angle = float(np.arctan2(toward[1], toward[0]))
+            side_point = np.array([centre[0], centre[1], centre[2]])
+            for name, turn in (("side", 0.0), ("side_left", np.pi / 4), ("side_right", -np.pi / 4)):
+                a = base_angle + turn
+                approach = np.array([np.cos(a), np.sin(a), 0.0])
+                closing = np.array([-approach[1], approach[0], 0.0])
+                add(name, side_rotation(approach), side_point, approach, _extent(obj, closing))
     return candidates
 
 

@@ -159,7 +159,7 @@ class Grounder:
 
     def _anchor_point(self, ref: Reference, scene: Scene, objects: dict[str, SceneObject]) -> np.ndarray | None:
         if ref.anchor is None or ref.anchor.robot:
-            return np.array(scene.robot_base[:3])
+            return np.array(scene.robot_base[:3]) if scene.robot_base else np.zeros(3)
         if ref.anchor.user:
             return np.array(scene.user) if scene.user is not None else None
         found = self.ground(ref.anchor, scene, objects)

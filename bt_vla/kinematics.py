@@ -23,7 +23,7 @@ import eigenpy
 import numpy as np
 import pinocchio as pin
 
-from bt_vla.robot import Robot
+from bt_vla.robot import Arm
 
 _TWO_PI = 2.0 * math.pi
 _RESTART_TABLE = 1024  # random restart seeds drawn once per solver: drawing them per solve costs more than a step
@@ -42,11 +42,11 @@ class IKResult:
 
 
 class IKSolver:
-    """IK for one arm of ``robot``; targets are given in the scene frame."""
+    """IK for one arm; targets are given in the scene frame."""
 
     def __init__(
         self,
-        robot: Robot,
+        robot: Arm,
         tolerance: float = 1e-6,
         max_iterations: int = 30,
         restarts: int = 30,
@@ -91,13 +91,15 @@ class IKSolver:
         position_only: bool = False,
         warm_seeds: Iterable[np.ndarray] = (),
         time_budget_ms: float | None = None,
+        base: pin.SE3 | None = None,
     ) -> IKResult:
         """Solve for the end-effector pose ``target_in_scene``; with ``position_only`` the hand's
-        orientation is free. ``warm_seeds`` are tried after ``q_seed`` and before random restarts."""
+        orientation is free. ``warm_seeds`` are tried after ``q_seed`` and before random restarts; ``base``
+        solves for the robot standing somewhere else (a planned base move)."""
         start = time.perf_counter()
         budget = self.time_budget_ms if time_budget_ms is None else time_budget_ms
         deadline = start + budget / 1e3 if budget > 0 else math.inf
-        target = self.robot.base_inv * target_in_scene
+        target = (base.inverse() if base is not None else self.robot.base_inv) * target_in_scene
         seeds: list[tuple[str, np.ndarray]] = [("seed", np.asarray(q_seed, dtype=float))]
         seeds += [("warm", np.asarray(w, dtype=float)) for w in warm_seeds]
         best_err, best_q, best_kind = math.inf, seeds[0][1], "seed"
@@ -219,7 +221,7 @@ def restart_seeds(lower: np.ndarray, upper: np.ndarray, count: int, seed: int) -
     return lower + np.mod(points + shift, 1.0) * (upper - lower)
 
 
-def fk_sample_targets(robot: Robot, count: int, rng: np.random.Generator) -> Sequence[tuple[np.ndarray, pin.SE3]]:
+def fk_sample_targets(robot: Arm, count: int, rng: np.random.Generator) -> Sequence[tuple[np.ndarray, pin.SE3]]:
     """Random joint configurations within the limits and their hand poses (scene frame): the TRAC-IK
     benchmark's targets, also used by the tests."""
     data = robot.model.createData()

@@ -29,7 +29,9 @@ class Pending:
 class Memory:
     positions: dict[str, tuple[float, float, float]] = field(default_factory=dict)  # moved objects, now
     origins: dict[str, tuple[float, float, float]] = field(default_factory=dict)  # where they first stood
-    q: list[float] | None = None  # the arm's joints now (None: home)
+    q: list[float] | None = None  # the joints of the arm in use now (None: home)
+    arm: str | None = None  # which arm ``q`` belongs to (None: the first)
+    base: list[float] | None = None  # where a mobile base stands now: x, y, z, roll, pitch, yaw (None: home)
     held: str | None = None
     held_offset: list[float] | None = None  # object centre in the hand frame
     recent: tuple[str, ...] = ()  # objects of the last step: "it", "them", "the other one"
@@ -53,6 +55,8 @@ class Memory:
             "positions": {k: list(v) for k, v in self.positions.items()},
             "origins": {k: list(v) for k, v in self.origins.items()},
             "q": self.q,
+            "arm": self.arm,
+            "base": self.base,
             "held": self.held,
             "held_offset": self.held_offset,
             "recent": list(self.recent),
@@ -78,6 +82,8 @@ class Memory:
             positions={k: tuple(v) for k, v in (d.get("positions") or {}).items()},
             origins={k: tuple(v) for k, v in (d.get("origins") or {}).items()},
             q=d.get("q"),
+            arm=d.get("arm"),
+            base=d.get("base"),
             held=d.get("held"),
             held_offset=d.get("held_offset"),
             recent=tuple(d.get("recent") or ()),

@@ -116,6 +116,7 @@ class SafetyLimits:
     workspace_min: tuple[float, float, float]
     workspace_max: tuple[float, float, float]
     collision_clearance_m: float
+    arm_clearance_m: float
     gripper_margin_m: float
     velocity_scale: float
     unknown_weight_kg: float
@@ -134,11 +135,15 @@ class Motion:
     place_clearance_m: float
     handover_standoff_m: float
     handover_max_reach_m: float
+    grasp_families: tuple[str, ...]
     ik_tolerance: float
     ik_max_iterations: int
     ik_restarts: int
     ik_time_budget_ms: float
     ik_seed: int
+    ik_warm_start: bool
+    collision_check: bool
+    collision_resolution_rad: float
     tick_s: float
     max_ticks: int
     gripper_speed_mps: float
@@ -217,6 +222,7 @@ _SCHEMA: dict[str, Any] = {
             "payload_kg": 0,
             "workspace": {"min": [], "max": []},
             "collision_clearance_m": 0,
+            "arm_clearance_m": 0,
             "gripper_margin_m": 0,
             "velocity_scale": 0,
             "unknown_weight_kg": 0,
@@ -234,9 +240,11 @@ _SCHEMA: dict[str, Any] = {
                 "place_clearance_m",
                 "handover_standoff_m",
                 "handover_max_reach_m",
+                "families",
             )
         },
-        "ik": {k: 0 for k in ("tolerance", "max_iterations", "restarts", "time_budget_ms", "seed")},
+        "ik": {k: 0 for k in ("tolerance", "max_iterations", "restarts", "time_budget_ms", "seed", "warm_start")},
+        "collision": {k: 0 for k in ("check", "path_resolution_rad")},
         "execution": {k: 0 for k in ("tick_s", "max_ticks", "gripper_speed_mps")},
     },
 }
@@ -319,6 +327,11 @@ def _merge(base: Any, over: Any) -> Any:
             merged[key] = _merge(base[key], value) if key in base else value
         return merged
     return over
+
+
+def _bool(node: Any, key: str) -> bool:
+    value = _get(node, key, bool, "true or false")
+    return bool(value)
 
 
 def _get(node: Any, key: str, kind: type | tuple[type, ...], what: str | None = None) -> Any:
@@ -528,6 +541,7 @@ def _safety(d: dict) -> SafetyLimits:
         workspace_min=ws_min,
         workspace_max=ws_max,
         collision_clearance_m=_num(limits, "collision_clearance_m", 0.0),
+        arm_clearance_m=_num(limits, "arm_clearance_m", 0.0),
         gripper_margin_m=_num(limits, "gripper_margin_m", 0.0),
         velocity_scale=_num(limits, "velocity_scale", 0.0, 1.0, above=True),
         unknown_weight_kg=_num(limits, "unknown_weight_kg", 0.0),
@@ -536,8 +550,18 @@ def _safety(d: dict) -> SafetyLimits:
     )
 
 
+GRASP_FAMILIES = ("top", "top_rotated", "side")
+
+
 def _motion(d: dict) -> Motion:
-    grasp, ik, execution = (_get(d, k, dict) for k in ("grasp", "ik", "execution"))
+    grasp, ik, execution, collision = (_get(d, k, dict) for k in ("grasp", "ik", "execution", "collision"))
+    families = tuple(_phrases(grasp, "families"))
+    for family in families:
+        if family not in GRASP_FAMILIES:
+            raise RulesError(
+                f"{where(grasp, 'families')}: families: unknown grasp family {family!r} "
+                f"(known: {', '.join(GRASP_FAMILIES)})"
+            )
     return Motion(
         approach_m=_num(grasp, "approach_m", 0.0, above=True),
         lift_m=_num(grasp, "lift_m", 0.0, above=True),
@@ -545,11 +569,15 @@ def _motion(d: dict) -> Motion:
         place_clearance_m=_num(grasp, "place_clearance_m", 0.0),
         handover_standoff_m=_num(grasp, "handover_standoff_m", 0.0),
         handover_max_reach_m=_num(grasp, "handover_max_reach_m", 0.0, above=True),
+        grasp_families=families,
         ik_tolerance=_num(ik, "tolerance", 0.0, above=True),
         ik_max_iterations=int(_num(ik, "max_iterations", 1, integer=True)),
         ik_restarts=int(_num(ik, "restarts", 0, integer=True)),
         ik_time_budget_ms=_num(ik, "time_budget_ms", 0.0),
         ik_seed=int(_num(ik, "seed", 0, integer=True)),
+        ik_warm_start=_bool(ik, "warm_start"),
+        collision_check=_bool(collision, "check"),
+        collision_resolution_rad=_num(collision, "path_resolution_rad", 0.0, above=True),
         tick_s=_num(execution, "tick_s", 0.0, above=True),
         max_ticks=int(_num(execution, "max_ticks", 1, integer=True)),
         gripper_speed_mps=_num(execution, "gripper_speed_mps", 0.0, above=True),

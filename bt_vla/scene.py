@@ -85,7 +85,7 @@ class Scene:
     objects: tuple[SceneObject, ...]
     name: str | None = None
     robot_name: str | None = None
-    robot_base: tuple[float, float, float, float, float, float] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    robot_base: tuple[float, float, float, float, float, float] | None = None  # None: the robot config's default
     user: Vec3 | None = None
     estop: bool = False
     environment: Mapping[str, Any] = field(default_factory=dict)
@@ -163,7 +163,7 @@ def scene_from_dict(data: Any, source: str = "<scene>", fixed_classes: Iterable[
     name = data.get("scene")
     if name is not None and not isinstance(name, str):
         v.fail("scene", "must be a string")
-    robot_name, base = None, (0.0,) * 6
+    robot_name, base = None, None
     if "robot" in data and data["robot"] is not None:
         robot = data["robot"]
         if not isinstance(robot, Mapping):

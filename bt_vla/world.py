@@ -1,4 +1,4 @@
-"""The kinematic world a tree acts on: object poses, the arm's joints, the gripper, and the clock.
+"""The kinematic world a tree acts on: object poses, the arms' joints, the base, the gripper, the clock.
 
 It is a simulation of what the real robot would do: motions move the joints along interpolated paths,
 a closed gripper carries its object with the hand, and releasing leaves the object where it was put.
@@ -10,9 +10,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from bt_vla.clock import Clock, SimClock
-from bt_vla.robot import Robot
+from bt_vla.robot import Arm, Robot
 from bt_vla.scene import Scene, SceneObject
 
 
@@ -24,11 +25,16 @@ class Held:
 
 @dataclass
 class World:
+    """``arm`` is the arm in use and ``q`` its joints; the other arms keep theirs in ``q_by_arm``. One
+    gripper is simulated: the arm that holds an object stays the arm in use until it lets go."""
+
     scene: Scene
     robot: Robot
+    arm: Arm
     clock: Clock
     q: np.ndarray
     objects: dict[str, SceneObject]
+    q_by_arm: dict[str, np.ndarray] = field(default_factory=dict)
     gripper_opening: float = 0.0
     held: Held | None = None
     estop: bool = False
@@ -36,30 +42,52 @@ class World:
 
     @classmethod
     def start(cls, scene: Scene, robot: Robot, clock: Clock | None = None) -> World:
+        robot.set_base(robot.home_base)  # a previous run may have driven a mobile base away
+        arm = robot.primary
         return cls(
             scene=scene,
             robot=robot,
+            arm=arm,
             clock=clock or SimClock(),
-            q=robot.q_home.copy(),
+            q=arm.q_home.copy(),
             objects={o.id: o for o in scene.objects},
+            q_by_arm={name: a.q_home.copy() for name, a in robot.arms.items()},
             estop=scene.estop,
         )
+
+    def q_of(self, arm: Arm) -> np.ndarray:
+        return self.q if arm is self.arm else self.q_by_arm[arm.arm_name]
+
+    def use_arm(self, arm: Arm) -> None:
+        """Make ``arm`` the arm in use (it keeps the joints it last had)."""
+        if arm is self.arm:
+            return
+        if self.held is not None:
+            raise RuntimeError(f"cannot switch to the {arm.arm_name} arm while holding {self.held.object_id}")
+        self.q_by_arm[self.arm.arm_name] = self.q.copy()
+        self.arm = arm
+        self.q = self.q_by_arm[arm.arm_name].copy()
+
+    def set_base(self, base: pin.SE3) -> None:
+        """Move the (mobile) base; a held object moves with the hand."""
+        self.robot.set_base(base)
+        self.set_joints(self.q)
 
     def object(self, object_id: str) -> SceneObject:
         return self.objects[object_id]
 
     def hand_position(self) -> np.ndarray:
-        return self.robot.ee_pose(self.q).translation.copy()
+        return self.arm.ee_pose(self.q).translation.copy()
 
     def set_joints(self, q: np.ndarray) -> None:
         self.q = np.asarray(q, dtype=float).copy()
         if self.held is not None:
-            hand = self.robot.ee_pose(self.q)
+            hand = self.arm.ee_pose(self.q)
             centre = hand.act(self.held.offset_in_hand)
             self.objects[self.held.object_id] = self.objects[self.held.object_id].moved_to(centre)
 
     def attach(self, object_id: str) -> None:
-        hand = self.robot.ee_pose(self.q)
+        hand = self.arm.ee_pose(self.q)
         centre = np.array(self.objects[object_id].position)
         self.held = Held(object_id, hand.actInv(centre))
         if object_id not in self.moved:

@@ -30,7 +30,7 @@ def test_pick_up_the_red_cup_acts_with_a_plan_that_reaches_it(engine, kitchen):
         "success",
         0,
     )
-    robot, _ = engine.robot_for(kitchen)
+    robot = engine.robot_for(kitchen)[0].primary
     for step in r.plan:
         assert robot.within_limits(np.array(step["q"]), tol=1e-4), step
     grasp = next(p for p in r.plan if p["params"].get("pose") == "grasp")
@@ -294,7 +294,7 @@ def test_a_question_is_still_asked_under_estop(engine):
 
 
 def test_unreachable_reports_the_restarts_actually_run(engine):
-    s = cup_scene(position=[0.3, 0.0, 0.9])  # in reach by distance, but no top grasp solves up there
+    s = cup_scene(position=[0.05, 0.0, 1.2])  # the side grasp is in reach by distance, but no IK solves it
     r = engine.run("pick up the cup", s)
     detail = r.safety[-1]["detail"]
     assert r.decision == "safety_error", detail

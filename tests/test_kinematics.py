@@ -5,12 +5,12 @@ import pytest
 from bt_vla.errors import RobotConfigError
 from bt_vla.grasp import grasp_candidates, top_down_rotation
 from bt_vla.kinematics import IKSolver
-from bt_vla.robot import load_robot, load_robot_config
+from bt_vla.robot import load_arm, load_robot, load_robot_config
 
 
 @pytest.fixture(scope="module")
 def panda():
-    return load_robot("panda")
+    return load_arm("panda")
 
 
 def test_panda_model_from_example_robot_data(panda):

@@ -26,12 +26,12 @@ class Explode(Leaf):
 
 
 def make_ctx(engine, scene):
-    robot, solver = engine.robot_for(scene)
+    robot, solvers = engine.robot_for(scene)
     world = World.start(scene, robot, SimClock(engine.rules.motion.tick_s))
     ctx = RunContext(
         world=world,
         rules=engine.rules,
-        solver=solver,
+        solvers=solvers,
         confidence=combine(0.95, 1.0, 1.0, engine.rules.thresholds),
     )
     return ctx

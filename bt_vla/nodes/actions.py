@@ -64,7 +64,7 @@ class Action(Leaf):
     # path helpers ------------------------------------------------------------------------------
     def joint_path(self, q_goal: np.ndarray) -> list[np.ndarray]:
         world = self.ctx.world
-        robot = world.robot
+        robot = world.arm
         speed = robot.velocity_limit * self.ctx.rules.safety.velocity_scale
         tick = max(self.ctx.rules.motion.tick_s, 1e-6)
         delta = q_goal - world.q
@@ -133,7 +133,7 @@ class _Opening(Action):
     """Opens the gripper fully; subclasses say what happens to the object it held."""
 
     def prepare(self) -> None:
-        self.gripper_path = self.gripper_steps(self.ctx.world.robot.config.gripper.max_opening_m)
+        self.gripper_path = self.gripper_steps(self.ctx.world.arm.gripper.max_opening_m)
 
 
 @register("open_gripper", "action", {}, moves=True, doc="Open the gripper fully (dropping anything it holds).")
@@ -158,11 +158,12 @@ class CloseGripper(Action):
         plan = ctx.grasps.get(object_id)
         if plan is None or "grasp" not in ctx.poses:
             raise LookupError(f"no grasp was planned for {object_id}")
-        gap = float(np.linalg.norm(ctx.world.hand_position() - plan[1].grasp.translation))
+        grasp = plan[1].candidate
+        gap = float(np.linalg.norm(ctx.world.hand_position() - grasp.grasp.translation))
         if gap > 0.01:
             raise RuntimeError(f"{object_id} is not between the fingers (hand {gap * 100:.1f} cm from the grasp pose)")
         self.object_id = object_id
-        self.gripper_path = self.gripper_steps(plan[1].width)
+        self.gripper_path = self.gripper_steps(grasp.width)
 
     def finish(self) -> Status:
         self.ctx.world.attach(self.object_id)
@@ -206,7 +207,7 @@ class Retreat(Action):
             self.waypoints = self.joint_path(ctx.poses[name].q)
             return
         distance = self.params.get("distance") or ctx.rules.motion.approach_m
-        hand = ctx.world.robot.ee_pose(ctx.world.q)
+        hand = ctx.world.arm.ee_pose(ctx.world.q)
         goal = pin.SE3(hand.rotation, hand.translation + np.array([0.0, 0.0, float(distance)]))
         result = ctx.solver.solve(goal, ctx.world.q)
         ctx.ik_ms += result.time_ms

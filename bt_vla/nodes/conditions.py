@@ -6,6 +6,8 @@ safety checks; one that fails makes the decision a ``safety_error``.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from py_trees.common import Status
 
@@ -13,6 +15,7 @@ from bt_vla.grasp import resting_centre
 from bt_vla.nodes.base import Leaf
 from bt_vla.nodes.registry import Param, register
 from bt_vla.planning import boxes_gap, plan_grasp, plan_handover, plan_place
+from bt_vla.robot import floor_pose
 
 _OBJECT = Param("str", default="target", doc="the symbol naming the object (bound by a ground node)")
 
@@ -111,7 +114,7 @@ class PayloadOk(Leaf):
     def step(self) -> Status:
         obj = self.object_for(self.params.get("object", "target"))
         limits = self.ctx.rules.safety
-        limit = min(limits.payload_kg, self.ctx.world.robot.config.gripper.payload_kg)
+        limit = min(limits.payload_kg, self.ctx.world.arm.gripper.payload_kg)
         weight = obj.weight if obj.weight is not None else limits.unknown_weight_kg
         assumed = "" if obj.weight is not None else " (weight unknown, assumed)"
         passed = weight <= limit
@@ -124,7 +127,7 @@ class PayloadOk(Leaf):
 class GripperFits(Leaf):
     def step(self) -> Status:
         obj = self.object_for(self.params.get("object", "target"))
-        opening = self.ctx.world.robot.config.gripper.max_opening_m
+        opening = self.ctx.world.arm.gripper.max_opening_m
         margin = self.ctx.rules.safety.gripper_margin_m
         narrowest = min(obj.size[0], obj.size[1])
         passed = narrowest + margin <= opening
@@ -236,14 +239,20 @@ class Reachable(Leaf):
         obj = self.object_for(self.params.get("object", "target"))
         purpose = self.params.get("for") or "grasp"
         if purpose == "grasp":
-            candidate, chain, failures = plan_grasp(ctx, obj)
-            if candidate is None or chain is None:
+            plan, failures = plan_grasp(ctx, obj)
+            if plan is None:
                 detail = f"{obj.id} cannot be grasped: " + "; ".join(failures)
                 ctx.check("reachable", False, detail)
                 return self.fail(detail)
-            detail = f"{obj.id} grasp {candidate.name}: {chain.detail}"
+            arm = f" with the {plan.arm.arm_name} arm" if len(ctx.world.robot.arms) > 1 else ""
+            detail = f"{obj.id} grasp {plan.candidate.name}{arm}: {plan.chain.detail}"
+            if plan.base is not None:
+                x, y, yaw = floor_pose(plan.base)
+                detail += f" after driving to [{x:.2f}, {y:.2f}, {math.degrees(yaw):.0f} deg]"
             if failures:
                 detail += f" (rejected: {'; '.join(failures)})"
+            ctx.check("reachable", True, detail)
+            return self.succeed(detail)
         elif purpose == "place":
             goal = ctx.place_goals.get(obj.id)
             if goal is None:

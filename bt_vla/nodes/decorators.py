@@ -74,7 +74,7 @@ class Safety(py_trees.decorators.Decorator):
             )
         elif "payload" in guards and world.held is not None:
             held = world.held_object()
-            limit = min(ctx.rules.safety.payload_kg, world.robot.config.gripper.payload_kg)
+            limit = min(ctx.rules.safety.payload_kg, world.arm.gripper.payload_kg)
             weight = held.weight if held.weight is not None else ctx.rules.safety.unknown_weight_kg
             if weight > limit:
                 failed = ("payload", f"holding {held.id} of {weight:g} kg, over the {limit:g} kg limit")

@@ -6,6 +6,9 @@ grasp:
   place_clearance_m: 0.005  # gap left under a placed object
   handover_standoff_m: 0.25 # the hand stops this far short of the user point
   handover_max_reach_m: 0.65 # ... and never further than this from the shoulder
+  # grasp candidates, tried in this order: top (fingers along the box axes), top_rotated (45 deg between
+  # them), side (hand level, coming from the shoulder's side); the first whose poses all solve is used
+  families: [top, top_rotated, side]
 
 ik:
   tolerance: 1.0e-6       # pose error norm (log6) that counts as solved
@@ -13,6 +16,11 @@ ik:
   restarts: 30            # restarts (spread over the joint box) after the seeded attempt
   time_budget_ms: 0       # per pose; 0 = bounded by the restart count only, so runs are reproducible
   seed: 7                 # RNG seed of the restarts, so runs are deterministic
+  warm_start: true        # seed IK with remembered solutions for nearby targets (see --ik-memory)
+
+collision:
+  check: true             # check every planned joint path against the scene boxes (coal)
+  path_resolution_rad: 0.05  # largest joint step between two checked configurations on a path
 
 execution:
   tick_s: 0.1             # simulated seconds per tick

@@ -5,6 +5,7 @@ limits:
     min: [-0.9, -0.9, -0.05]
     max: [0.9, 0.9, 1.2]
   collision_clearance_m: 0.01    # least gap between a placed object and any other object
+  arm_clearance_m: 0.005         # least gap between the robot (and what it holds) and any scene object
   gripper_margin_m: 0.005        # the gripper must open this much wider than the object
   velocity_scale: 0.5            # fraction of the URDF joint velocity limits used in motion
   unknown_weight_kg: 0.5         # assumed weight of an object whose weight perception did not give
