@@ -57,7 +57,10 @@ def test_robot_base_offset_moves_targets(panda):
 def test_grasp_candidates_respect_gripper_opening(kitchen, rules):
     cup = kitchen.get("red_cup")
     candidates = grasp_candidates(cup, rules.motion, 0.08, 0.005)
-    assert all(c.fits for c in candidates)
+    by_name = {c.name: c for c in candidates}
+    assert all(by_name[n].fits for n in ("top_y", "top_y_flipped", "top_x", "top_x_flipped"))
+    # 45 degrees across a box is its diagonal: 0.07 x 0.07 -> 0.099 m, wider than the hand opens
+    assert by_name["top_r45"].width == pytest.approx(cup.size[0] * 2**0.5) and not by_name["top_r45"].fits
     top = candidates[0]
     assert top.grasp.translation[2] == pytest.approx(cup.top - rules.motion.finger_depth_m)
     assert top.pre_grasp.translation[2] == pytest.approx(top.grasp.translation[2] + rules.motion.approach_m)
