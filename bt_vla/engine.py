@@ -23,9 +23,10 @@ from bt_vla.intent import ParsedInstruction
 from bt_vla.kinematics import IKSolver
 from bt_vla.memory import Memory, Pending
 from bt_vla.parser import parse, scene_vocabulary
+from bt_vla.planning import GraspPlan
 from bt_vla.record import DecisionRecord
 from bt_vla.resolve import Resolution, Resolver
-from bt_vla.robot import Robot, load_robot, pose_from_xyz_rpy
+from bt_vla.robot import Robot, floor_pose, load_robot, pose_from_xyz_rpy
 from bt_vla.rulebase import RuleBase, load_rules
 from bt_vla.scene import Scene, load_scene, scene_from_dict
 from bt_vla.tree_loader import TreeLibrary
@@ -64,7 +65,9 @@ class Engine:
             robot = load_robot(name, scene.robot_base)
             m = self.rules.motion
             solvers = {
-                arm_name: IKSolver(arm, m.ik_tolerance, m.ik_max_iterations, m.ik_restarts, m.ik_time_budget_ms, m.ik_seed)
+                arm_name: IKSolver(
+                    arm, m.ik_tolerance, m.ik_max_iterations, m.ik_restarts, m.ik_time_budget_ms, m.ik_seed
+                )
                 for arm_name, arm in robot.arms.items()
             }
             self._robots[key] = (robot, solvers)
@@ -197,6 +200,7 @@ class Engine:
             robot=run.robot.name,
             unknown_words=list(run.parsed.unknown_words),
             grounding=[g.to_dict() for g in run.resolution.groundings],
+            grasps=[_grasp_entry(oid, plan) for oid, (_, plan) in ctx.grasps.items()],
         )
 
 
@@ -215,6 +219,19 @@ class _Run:
     tasks: list[str] = field(default_factory=list)
     statuses: list[Status] = field(default_factory=list)
     trace: list[dict] = field(default_factory=list)
+
+
+def _grasp_entry(object_id: str, plan: GraspPlan) -> dict:
+    entry = {
+        "object": object_id,
+        "arm": plan.arm.arm_name,
+        "chosen": plan.candidate.name,
+        "rejected": list(plan.rejected),
+    }
+    if plan.base is not None:
+        x, y, yaw = floor_pose(plan.base)
+        entry["base"] = [round(x, 4), round(y, 4), round(yaw, 4)]
+    return entry
 
 
 def _restore(world: World, memory: Memory) -> None:

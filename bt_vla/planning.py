@@ -108,11 +108,12 @@ def group_failures(failures: list[tuple[str, str]]) -> list[str]:
 
 
 def arms_nearest_first(ctx: RunContext, point: np.ndarray, base: pin.SE3 | None = None) -> list[Arm]:
-    """The arm holding something must do the job; otherwise the arm whose shoulder is nearest goes first."""
-    if ctx.world.held is not None:
-        return [ctx.world.arm]
-    arms = list(ctx.world.robot.arms.values())
-    return sorted(arms, key=lambda a: float(np.linalg.norm(a.shoulder_in_scene(base) - point)))
+    """The arm holding something must do the job; otherwise the arm whose hand is nearest goes first."""
+    world = ctx.world
+    if world.held is not None:
+        return [world.arm]
+    arms = list(world.robot.arms.values())
+    return sorted(arms, key=lambda a: float(np.linalg.norm(a.ee_pose(world.q_of(a), base).translation - point)))
 
 
 def plan_grasp(ctx: RunContext, obj: SceneObject) -> tuple[GraspPlan | None, list[str]]:

@@ -42,6 +42,7 @@ class DecisionRecord:
     robot: str | None = None
     unknown_words: list[str] = field(default_factory=list)
     grounding: list[dict[str, Any]] = field(default_factory=list)
+    grasps: list[dict[str, Any]] = field(default_factory=list)  # per object: the grasp chosen, and why not others
     schema: str = SCHEMA
 
     def to_dict(self) -> dict[str, Any]:

@@ -15,6 +15,29 @@ from py_trees.common import Status
 
 from bt_vla.nodes.base import Leaf
 from bt_vla.nodes.registry import Param, register
+from bt_vla.robot import MobileBaseConfig, floor_pose
+
+
+def base_path(start: pin.SE3, goal: pin.SE3, mobile: MobileBaseConfig, scale: float, tick: float) -> list[pin.SE3]:
+    """Turn toward the goal, drive straight, turn to the goal heading: one base pose per tick, at
+    ``scale`` of the base's speed limits."""
+    x0, y0, yaw0 = floor_pose(start)
+    x1, y1, yaw1 = floor_pose(goal)
+    z = float(start.translation[2])
+    distance = math.hypot(x1 - x0, y1 - y0)
+    heading = math.atan2(y1 - y0, x1 - x0) if distance > 1e-6 else yaw0
+    poses: list[tuple[float, float, float]] = []
+
+    def turn(x: float, y: float, a: float, b: float) -> None:
+        delta = math.atan2(math.sin(b - a), math.cos(b - a))
+        steps = math.ceil(abs(delta) / (mobile.turn_speed_radps * scale * tick))
+        poses.extend((x, y, a + delta * k / steps) for k in range(1, steps + 1))
+
+    turn(x0, y0, yaw0, heading)
+    steps = math.ceil(distance / (mobile.speed_mps * scale * tick))
+    poses.extend((x0 + (x1 - x0) * k / steps, y0 + (y1 - y0) * k / steps, heading) for k in range(1, steps + 1))
+    turn(x1, y1, heading, yaw1)
+    return [pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([x, y, z])) for x, y, yaw in poses] or [goal]
 
 
 class Action(Leaf):
@@ -23,6 +46,7 @@ class Action(Leaf):
     def start(self) -> None:
         self.waypoints: list[np.ndarray] = []
         self.gripper_path: list[float] = []
+        self.base_path: list[pin.SE3] = []
         self.prepare()
         self.ctx.plan.append(self.plan_entry())
 
@@ -30,13 +54,27 @@ class Action(Leaf):
         """Compute the waypoints; raise or set ``self.cannot`` to refuse."""
 
     def plan_entry(self) -> dict[str, Any]:
-        q = self.waypoints[-1] if self.waypoints else self.ctx.world.q
-        return {
+        """The plan step: the joint target ``q`` (rounded for reading) and, for arm motions, the exact
+        time-parameterised ``path`` (one waypoint per ``dt_s``, within the velocity limits) to replay."""
+        world = self.ctx.world
+        q = self.waypoints[-1] if self.waypoints else world.q
+        entry: dict[str, Any] = {
             "action": self.node_type,
             "target": self.plan_target(),
             "params": {k: v for k, v in self.params.items() if v is not None},
             "q": [round(float(v), 5) for v in q],
         }
+        if len(world.robot.arms) > 1:
+            entry["arm"] = world.arm.arm_name
+        if self.waypoints:
+            tick = self.ctx.rules.motion.tick_s
+            entry["path"] = {
+                "dt_s": tick,
+                "start": [float(v) for v in world.q],
+                "q": [[float(v) for v in w] for w in self.waypoints],
+            }
+            entry["duration_s"] = round(len(self.waypoints) * tick, 6)
+        return entry
 
     def plan_target(self) -> str | None:
         symbol = self.params.get("object")
@@ -47,6 +85,9 @@ class Action(Leaf):
 
     def step(self) -> Status:
         world = self.ctx.world
+        if self.base_path:  # drive first, arm still; then the arm moves
+            world.set_base(self.base_path.pop(0))
+            return self.running("driving the base")
         if self.waypoints:
             world.set_joints(self.waypoints.pop(0))
         if self.gripper_path:
@@ -70,6 +111,27 @@ class Action(Leaf):
         delta = q_goal - world.q
         steps = max(1, math.ceil(float(np.max(np.abs(delta) / np.maximum(speed, 1e-6))) / tick))
         return [world.q + delta * (k / steps) for k in range(1, steps + 1)]
+
+    def drive_to(self, goal: pin.SE3) -> None:
+        """Plan the base drive to ``goal`` (turn, go straight, turn; speeds from the robot config) and put a
+        ``navigate`` step in the plan ahead of this action's own."""
+        ctx = self.ctx
+        mobile = ctx.world.robot.config.mobile_base
+        if mobile is None:
+            raise RuntimeError(f"{ctx.world.robot.name} has no mobile base to drive")
+        self.base_path = base_path(
+            ctx.world.robot.base, goal, mobile, ctx.rules.safety.velocity_scale, ctx.rules.motion.tick_s
+        )
+        x, y, yaw = floor_pose(goal)
+        ctx.plan.append(
+            {
+                "action": "navigate",
+                "target": self.plan_target(),
+                "params": {},
+                "base": [round(x, 4), round(y, 4), round(yaw, 4)],
+                "duration_s": round(len(self.base_path) * ctx.rules.motion.tick_s, 3),
+            }
+        )
 
     def gripper_steps(self, goal: float) -> list[float]:
         world = self.ctx.world
@@ -96,7 +158,10 @@ class MoveTo(Action):
         name = self.pose_name or self.params["pose"]
         if name not in self.ctx.poses:
             raise LookupError(f"pose {name!r} was not planned (a reachable node must run first)")
-        self.waypoints = self.joint_path(self.ctx.poses[name].q)
+        solution = self.ctx.poses[name]
+        if solution.base is not None and not solution.base.isApprox(self.ctx.world.robot.base, 1e-9):
+            self.drive_to(solution.base)
+        self.waypoints = self.joint_path(solution.q)
 
     def progress(self) -> str:
         return f"moving to {self.pose_name or self.params['pose']}"
