@@ -37,7 +37,7 @@ class RunContext:
     bindings: dict[str, str] = field(default_factory=dict)
     poses: dict[str, PoseSolution] = field(default_factory=dict)
     grasps: dict[str, tuple[tuple[float, ...], Any]] = field(default_factory=dict)  # id -> (position, GraspPlan)
-    place_goals: dict[str, np.ndarray] = field(default_factory=dict)
+    place_goals: dict[str, list[np.ndarray]] = field(default_factory=dict)  # clear spots, best first
     plan: list[dict[str, Any]] = field(default_factory=list)
     safety: list[dict[str, Any]] = field(default_factory=list)
     reasons: list[str] = field(default_factory=list)
@@ -49,8 +49,9 @@ class RunContext:
     ik_ms: float = 0.0
     tick: int = 0
 
-    planned_base: pin.SE3 | None = None  # where a mobile base must drive before the arm moves
-    base_reason: str | None = None
+    collision_checkers: dict[tuple, Any] = field(default_factory=dict)  # PathChecker per arm, base, box set
+    collision_configs: int = 0  # configurations checked for collisions in this run
+    pending_grasp: pin.SE3 | None = None  # the grasp whose paths are being checked
 
     @property
     def solver(self) -> IKSolver:

@@ -9,11 +9,13 @@ from where it stands tries base placements around the object (``base_placement``
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
+from bt_vla.collision import Box, HeldBox, PathChecker, arm_geometry
 from bt_vla.context import PoseSolution, RunContext
 from bt_vla.grasp import GraspCandidate, grasp_candidates, handover_point, place_poses
 from bt_vla.robot import Arm, floor_pose
@@ -146,9 +148,11 @@ def plan_grasp(ctx: RunContext, obj: SceneObject) -> tuple[GraspPlan | None, lis
     return plan, list(plan.rejected)
 
 
-def _grasp_from(
+def _grasps_from(
     ctx: RunContext, obj: SceneObject, base: pin.SE3 | None, failures: list[tuple[str, str]]
-) -> GraspPlan | None:
+) -> Iterator[GraspPlan]:
+    """Every grasp (arm x candidate, in order) whose poses solve and whose paths are clear, lazily;
+    the ones that fail are added to ``failures`` as they are tried."""
     limits = ctx.rules.safety
     arms = arms_nearest_first(ctx, np.array(obj.position), base)
     several = len(ctx.world.robot.arms) > 1
@@ -160,11 +164,124 @@ def _grasp_from(
             if not candidate.fits:
                 failures.append((label, f"{candidate.width:.3f} m does not fit the {opening:.3f} m gripper"))
                 continue
-            chain = solve_chain(ctx, list(candidate.poses().items()), ctx.world.q_of(arm), obj.id, arm, base)
+            start = ctx.world.q_of(arm)
+            chain = solve_chain(ctx, list(candidate.poses().items()), start, obj.id, arm, base)
             if chain.ok:
-                return GraspPlan(candidate, arm, chain, base, ())
+                contact = check_grasp_paths(ctx, arm, base, start, chain, obj, candidate)
+                if contact is None:
+                    yield GraspPlan(candidate, arm, chain, base, tuple(group_failures(failures)))
+                    continue
+                chain = ChainResult(False, chain.solutions, contact, chain.time_ms)
             failures.append((label, chain.detail))
+
+
+def _grasp_from(
+    ctx: RunContext, obj: SceneObject, base: pin.SE3 | None, failures: list[tuple[str, str]]
+) -> GraspPlan | None:
+    return next(_grasps_from(ctx, obj, base, failures), None)
+
+
+def supports(lower: SceneObject, upper: SceneObject) -> bool:
+    """Does ``lower`` carry ``upper`` (upper's bottom on lower's top, footprints overlapping)?"""
+    if lower.id == upper.id or abs(upper.bottom - lower.top) > 0.01:
+        return False
+    return all(abs(upper.position[i] - lower.position[i]) <= (upper.size[i] + lower.size[i]) / 2 for i in (0, 1))
+
+
+# collision checks of the planned paths ------------------------------------------------------------
+def _checker(
+    ctx: RunContext, arm: Arm, base: pin.SE3 | None, without: tuple[str, ...], extra: tuple[Box, ...], held: str | None
+) -> PathChecker:
+    """A path checker for this arm and base among the world's objects (less ``without``, plus ``extra``),
+    with ``held`` fixed to the hand; cached per run, as the same set serves several segments."""
+    key = (arm.arm_name, None if base is None else tuple(base.homogeneous.round(9).ravel()), without, extra, held)
+    checker = ctx.collision_checkers.get(key)
+    if checker is None:
+        world = ctx.world
+        boxes = [
+            Box(o.id, o.position, o.size)
+            for o in world.objects.values()
+            if o.id not in without and o.id not in world.given
+        ]
+        held_box = None
+        if held is not None:
+            obj = ctx.world.objects[held]
+            held_box = HeldBox(held, obj.size, _held_in_hand(ctx, arm, held))
+        checker = PathChecker(
+            arm_geometry(arm),
+            [*boxes, *extra],
+            base or ctx.world.robot.base,
+            ctx.rules.safety.arm_clearance_m,
+            held_box,
+        )
+        ctx.collision_checkers[key] = checker
+    return checker
+
+
+def _held_in_hand(ctx: RunContext, arm: Arm, object_id: str) -> pin.SE3:
+    """Where the object's box sits in the end-effector frame: as held now, or as the planned grasp will
+    hold it (boxes stay level in the world, so the rotation is the hand's at the grasp, inverted)."""
+    world = ctx.world
+    if world.held is not None and world.held.object_id == object_id:
+        hand = arm.ee_pose(world.q)
+        return pin.SE3(hand.rotation.T, world.held.offset_in_hand)
+    plan = ctx.grasps[object_id][1] if object_id in ctx.grasps else None
+    grasp = plan.candidate.grasp if plan is not None else ctx.pending_grasp
+    centre = np.array(world.objects[object_id].position)
+    return pin.SE3(grasp.rotation.T, grasp.actInv(centre))
+
+
+def _check_segments(
+    ctx: RunContext,
+    arm: Arm,
+    base: pin.SE3 | None,
+    segments: list[tuple],
+) -> str | None:
+    """The first collision along the segments, described, or None when every path is clear."""
+    if not ctx.rules.motion.collision_check:
+        return None
+    resolution = ctx.rules.motion.collision_resolution_rad
+    for name, q_from, q_to, checker, skip, *touch in segments:
+        ctx.collision_configs += checker.configurations_checked(q_from, q_to, resolution)
+        contact = checker.check(q_from, q_to, resolution, skip, touch[0] if touch else ())
+        if contact is not None:
+            return (
+                f"collision on the path to {name}: {contact.describe()}, closer than the "
+                f"{checker.clearance * 100:.1f} cm arm clearance"
+            )
     return None
+
+
+def check_grasp_paths(
+    ctx: RunContext,
+    arm: Arm,
+    base: pin.SE3 | None,
+    start: np.ndarray,
+    chain: ChainResult,
+    obj: SceneObject,
+    candidate: GraspCandidate,
+) -> str | None:
+    """Start -> pre-grasp among everything; pre-grasp -> grasp with the hand allowed to touch the target;
+    grasp -> lift carrying the target, which may leave the surface it stood on."""
+    if not ctx.rules.motion.collision_check:
+        return None
+    s = chain.solutions
+    ctx.pending_grasp = candidate.grasp
+    under = [o.id for o in ctx.world.objects.values() if supports(o, obj)]
+    hand_near = tuple(("hand", oid) for oid in under)  # fingertips may close just above the surface
+    lifted_off = tuple(("held", oid) for oid in under)  # the object starts the lift resting on it
+    free = _checker(ctx, arm, base, (), (), None)
+    carrying = _checker(ctx, arm, base, (obj.id,), (), obj.id)
+    return _check_segments(
+        ctx,
+        arm,
+        base,
+        [
+            ("pre_grasp", start, s["pre_grasp"].q, free, ()),
+            ("grasp", s["pre_grasp"].q, s["grasp"].q, free, (("hand", obj.id),), hand_near),
+            ("lift", s["grasp"].q, s["lift"].q, carrying, lifted_off, hand_near),
+        ],
+    )
 
 
 def base_placements(ctx: RunContext, point: np.ndarray) -> list[tuple[pin.SE3, float]]:
@@ -212,11 +329,39 @@ def _carried_from(ctx: RunContext, obj: SceneObject) -> tuple[pin.SE3, np.ndarra
     return plan.candidate.grasp, ctx.poses["lift"].q, plan.base
 
 
-def _solve_and_keep(
-    ctx: RunContext, poses: list[tuple[str, pin.SE3]], seed: np.ndarray, obj: SceneObject, base: pin.SE3 | None
+def _place_chain(
+    ctx: RunContext,
+    poses: list[tuple[str, pin.SE3]],
+    seed: np.ndarray,
+    obj: SceneObject,
+    base: pin.SE3 | None,
+    goal: np.ndarray,
 ) -> ChainResult:
+    """Solve the place poses, then check the paths: carrying the object to above the spot, lowering it
+    (it may touch what it is set on), and backing off with the object left at the spot."""
     chain = solve_chain(ctx, poses, seed, obj.id, base=base)
     if chain.ok:
+        s = chain.solutions
+        arm = ctx.world.arm
+        placed = obj.moved_to(tuple(float(v) for v in goal))
+        # what it is set on, and the container it is set in (whose box it overlaps), may touch it and the hand
+        under = tuple(("held", o.id) for o in ctx.world.objects.values() if o.id != obj.id and supports(o, placed))
+        within = [o.id for o in ctx.world.objects.values() if o.id != obj.id and _overlap(placed, o)]
+        under += tuple((part, oid) for oid in within for part in ("held", "hand"))
+        carrying = _checker(ctx, arm, base, (obj.id,), (), obj.id)
+        left = _checker(ctx, arm, base, (obj.id,), (Box(obj.id, placed.position, placed.size),), None)
+        contact = _check_segments(
+            ctx,
+            arm,
+            base,
+            [
+                ("pre_place", seed, s["pre_place"].q, carrying, ()),
+                ("place", s["pre_place"].q, s["place"].q, carrying, under),
+                ("retreat", s["place"].q, s["retreat"].q, left, (("hand", obj.id), *under)),
+            ],
+        )
+        if contact is not None:
+            return ChainResult(False, {}, contact, chain.time_ms)
         ctx.poses.update(chain.solutions)
     return chain
 
@@ -225,19 +370,64 @@ def _not_carried(obj: SceneObject) -> ChainResult:
     return ChainResult(False, {}, f"{obj.id} is neither held nor has a feasible grasp plan", 0.0)
 
 
-def plan_place(ctx: RunContext, obj: SceneObject, goal: np.ndarray) -> ChainResult:
-    """Hand poses that set the (held or planned) object down with its centre at ``goal``; a mobile robot
-    that cannot reach the goal from where it will stand drives closer first."""
+_MAX_PLACE_SPOTS = 8
+
+
+def plan_place(ctx: RunContext, obj: SceneObject, spots: list[np.ndarray]) -> ChainResult:
+    """``place_at_spots``, and when no spot works with the planned grasp (the hand would hit something at
+    every spot), the next grasps of a not-yet-held object, each with its own hand orientation."""
+    chain = place_at_spots(ctx, obj, spots)
+    planned = ctx.grasps.get(obj.id)
+    if chain.ok or planned is None or (ctx.world.held is not None and ctx.world.held.object_id == obj.id):
+        return chain
+    first = planned[1]
+    if first.base is not None:
+        return chain
+    tried = iter(_grasps_from(ctx, obj, None, []))
+    for alternative in tried:
+        if alternative.candidate.name == first.candidate.name and alternative.arm is first.arm:
+            continue
+        ctx.grasps[obj.id] = (obj.position, alternative)
+        ctx.poses.update(alternative.chain.solutions)
+        retry = place_at_spots(ctx, obj, spots)
+        if retry.ok:
+            ctx.world.use_arm(alternative.arm)
+            ctx.reasons.append(
+                f"grasping {obj.id} {alternative.candidate.name} instead of {first.candidate.name}, "
+                f"so that it can be set down: {chain.detail}"
+            )
+            return retry
+    ctx.grasps[obj.id] = (obj.position, first)
+    ctx.poses.update(first.chain.solutions)
+    ctx.world.use_arm(first.arm)
+    return chain
+
+
+def place_at_spots(ctx: RunContext, obj: SceneObject, spots: list[np.ndarray]) -> ChainResult:
+    """Hand poses that set the (held or planned) object down at the first of ``spots`` (clear spots, best
+    first) whose poses solve and whose paths are collision-free; a mobile robot that cannot reach the
+    best spot from where it will stand drives closer first."""
     carried = _carried_from(ctx, obj)
     if carried is None:
         return _not_carried(obj)
     hand, seed, base = carried
+    first: ChainResult | None = None
+    for goal in spots[:_MAX_PLACE_SPOTS]:
+        poses = list(place_poses(hand, np.array(obj.position), goal, ctx.rules.motion).items())
+        chain = _place_chain(ctx, poses, seed, obj, base, goal)
+        if chain.ok:
+            if first is not None:
+                ctx.reasons.append(f"set {obj.id} down at {_fmt(goal)}: the better spot failed ({first.detail})")
+            return chain
+        first = first or chain
+    assert first is not None
+    chain = first
+    goal = spots[0]
     poses = list(place_poses(hand, np.array(obj.position), goal, ctx.rules.motion).items())
-    chain = _solve_and_keep(ctx, poses, seed, obj, base)
-    if chain.ok or not (chain.out_of_reach and ctx.world.robot.mobile):
+    if not (chain.out_of_reach and ctx.world.robot.mobile):
         return chain
     for new_base, travel in base_placements(ctx, goal):
-        moved = _solve_and_keep(ctx, poses, seed, obj, new_base)
+        moved = _place_chain(ctx, poses, seed, obj, new_base, goal)
         if moved.ok:
             x, y, yaw = floor_pose(new_base)
             ctx.reasons.append(
@@ -259,7 +449,27 @@ def plan_handover(ctx: RunContext, obj: SceneObject, user: np.ndarray) -> ChainR
     back = shoulder - point
     back = back / (np.linalg.norm(back) or 1.0) * ctx.rules.motion.approach_m
     poses = [("handover", pin.SE3(hand.rotation, point)), ("retreat", pin.SE3(hand.rotation, point + back))]
-    return _solve_and_keep(ctx, poses, seed, obj, base)
+    chain = solve_chain(ctx, poses, seed, obj.id, base=base)
+    if chain.ok:
+        s = chain.solutions
+        arm = ctx.world.arm
+        contact = _check_segments(
+            ctx,
+            arm,
+            base,
+            [
+                ("handover", seed, s["handover"].q, _checker(ctx, arm, base, (obj.id,), (), obj.id), ()),
+                ("retreat", s["handover"].q, s["retreat"].q, _checker(ctx, arm, base, (obj.id,), (), None), ()),
+            ],
+        )
+        if contact is not None:
+            return ChainResult(False, {}, contact, chain.time_ms)
+        ctx.poses.update(chain.solutions)
+    return chain
+
+
+def _overlap(a: SceneObject, b: SceneObject) -> bool:
+    return all(abs(a.position[i] - b.position[i]) < (a.size[i] + b.size[i]) / 2 for i in range(3))
 
 
 def boxes_gap(centre_a: np.ndarray, size_a: np.ndarray, centre_b: np.ndarray, size_b: np.ndarray) -> float:

@@ -206,7 +206,8 @@ class Robot:
         self.home_base = base if base is not None else pose_from_xyz_rpy(config.base)
         self.set_base(self.home_base)
         self.arms: dict[str, Arm] = {}
-        for arm_config, (model, index) in zip(config.arms, models.arms, strict=True):
+        self.models = models
+        for arm_config, (model, index, _) in zip(config.arms, models.arms, strict=True):
             if isinstance(config.home, tuple):
                 q_home = np.array(config.home, dtype=float)
                 if q_home.shape != (model.nq,):
@@ -250,7 +251,7 @@ def reference_configurations(model: pin.Model) -> dict[str, np.ndarray]:
 class _Models:
     full: pin.Model
     reference: np.ndarray  # full configuration the locked joints are held at
-    arms: tuple[tuple[pin.Model, np.ndarray], ...]  # per arm: reduced model, its indices into the full q
+    arms: tuple[tuple[pin.Model, np.ndarray, tuple[int, ...]], ...]  # per arm: model, q indices, locked joints
 
 
 @functools.lru_cache(maxsize=16)
@@ -296,7 +297,7 @@ def _models(
         reduced = pin.buildReducedModel(full, locked, reference) if locked else full
         kept = [reduced.names[j] for j in range(1, reduced.njoints)]
         index = np.array([full.joints[full.getJointId(n)].idx_q for n in kept], dtype=int)
-        arms.append((reduced, index))
+        arms.append((reduced, index, tuple(locked)))
     return _Models(full, reference, tuple(arms))
 
 

@@ -39,6 +39,7 @@ class World:
     held: Held | None = None
     estop: bool = False
     moved: list[str] = field(default_factory=list)
+    given: set[str] = field(default_factory=set)  # handed to the person: no longer an obstacle
 
     @classmethod
     def start(cls, scene: Scene, robot: Robot, clock: Clock | None = None) -> World:

@@ -248,6 +248,7 @@ class HandOver(_Opening):
         given = self.ctx.world.detach(settle=False)  # it stays where the person took it
         if given is None:
             return self.fail("nothing to hand over: the gripper is empty")
+        self.ctx.world.given.add(given)
         self.ctx.reasons.append(f"handed {given} to the person at the hand-over point")
         return self.succeed(f"handed over {given}")
 

@@ -171,16 +171,17 @@ class PlacementClear(Leaf):
         preferred = _parse_spot(self.params.get("at") or "", centre)
         size = np.array(obj.size)
         supports = {o.id for o in ctx.world.objects.values() if _supports(o, dest)}
-        others = [o for o in ctx.world.objects.values() if o.id not in (obj.id, dest.id) and o.id not in supports]
-        goal, blocker = None, None
+        skip = {obj.id, dest.id, *supports, *ctx.world.given}
+        others = [o for o in ctx.world.objects.values() if o.id not in skip]
+        clear_spots, blocker = [], None
         for spot in [*preferred, *_spots(centre, obj, dest, clearance)]:
             gaps = [(boxes_gap(spot, size, np.array(o.position), np.array(o.size)), o.id) for o in others]
             closest = min(gaps, default=(np.inf, None))
             if closest[0] >= clearance:
-                goal = spot
-                break
-            if blocker is None:
+                clear_spots.append(spot)
+            elif blocker is None:
                 blocker = closest  # what is in the way at the preferred (central) spot
+        goal = clear_spots[0] if clear_spots else None
         if goal is None:
             gap, other_id = blocker if blocker is not None else (0.0, "?")
             detail = (
@@ -189,7 +190,7 @@ class PlacementClear(Leaf):
             )
             ctx.check("clearance", False, detail)
             return self.fail(detail)
-        ctx.place_goals[obj.id] = goal
+        ctx.place_goals[obj.id] = clear_spots  # best first; reachable(place) takes the first the hand can use
         detail = f"{obj.id} fits {placement} {dest.id} at [{', '.join(f'{v:.3f}' for v in goal)}]"
         ctx.check("clearance", True, detail)
         return self.succeed(detail)
@@ -255,7 +256,7 @@ class Reachable(Leaf):
             return self.succeed(detail)
         elif purpose == "place":
             goal = ctx.place_goals.get(obj.id)
-            if goal is None:
+            if not goal:
                 return self.fail(f"no placement computed for {obj.id} (add placement_clear before reachable)")
             chain = plan_place(ctx, obj, goal)
             detail = f"placing {obj.id}: {chain.detail}"

@@ -128,8 +128,10 @@ cases:
   - {text: "grab the banana, then put it on the tray", scene: breakfast, expect: act, targets: [banana], destination: tray, tags: [multi, pronoun]}
   - {text: pick up the orange and then bring it to me, scene: breakfast, expect: act, targets: [orange], destination: user, tags: [multi, pronoun]}
   - {text: "first grab the sponge, then hand it to me", scene: breakfast, expect: act, targets: [sponge], destination: user, tags: [multi, pronoun]}
-  - {text: put the apple on the tray and the banana on the tray, scene: breakfast, expect: act, targets: [apple, banana], destination: tray, tags: [multi]}
-  - {text: put the apple and the banana on the tray, scene: breakfast, expect: act, targets: [apple, banana], destination: tray, tags: [multi]}
+  - {text: put the apple on the tray and the orange on the tray, scene: breakfast, expect: act, targets: [apple, orange], destination: tray, tags: [multi]}
+  - {text: put the apple and the orange on the tray, scene: breakfast, expect: act, targets: [apple, orange], destination: tray, tags: [multi]}
+  # the banana only fits the hand one way, and then the 20 cm wide hand would hit the apple at every spot
+  - {text: put the apple and the banana on the tray, scene: breakfast, expect: refuse, tags: [multi, collision]}
   - {text: put the apple on the tray and then bring me the can, scene: breakfast, expect: act, targets: [apple, soda_can], destination: user, tags: [multi]}
   - {text: pick up the red cup and put that on the tray, scene: kitchen, expect: act, targets: [red_cup], destination: tray, tags: [multi, pronoun]}
   - {text: pick up both cups and put them on the tray, scene: kitchen, expect: refuse, tags: [multi, plural, pronoun]}
