@@ -94,7 +94,15 @@ def _parser() -> argparse.ArgumentParser:
 
 def _engine_options(parser: argparse.ArgumentParser) -> None:
     """The options that configure an Engine, shared by run and chat."""
-    parser.add_argument("--robot", help="robot config name (panda) or path; default: the scene's robot, else panda")
+    parser.add_argument(
+        "--robot",
+        help="robot config name (panda, ur5, talos, tiago) or path; default: the scene's robot, else panda",
+    )
+    parser.add_argument(
+        "--ik-memory",
+        metavar="FILE",
+        help="IK warm-start memory: seed IK from the solutions kept in FILE and save them back after the run",
+    )
     parser.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
     parser.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
 
@@ -142,9 +150,12 @@ def _run(args: argparse.Namespace) -> int:
     from bt_vla.engine import Engine
     from bt_vla.summary import format_summary
 
-    engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot)
+    engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot, ik_memory=args.ik_memory)
     scene = engine.load_scene(_scene_path(args.scene))
     record = engine.run(args.instruction, scene)
+    if args.ik_memory:
+        kept = engine.save_ik_memory()
+        print(f"bt-vla: {kept} IK solutions kept in {args.ik_memory}", file=sys.stderr)
     try:
         if args.json:
             sys.stdout.write(record.to_json() + "\n")
@@ -160,7 +171,7 @@ def _chat(args: argparse.Namespace) -> int:
     from bt_vla.dialogue import Session
     from bt_vla.engine import Engine
 
-    engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot)
+    engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot, ik_memory=args.ik_memory)
     scene = engine.load_scene(_scene_path(args.scene))
     history = Path(args.history) if args.history else None
     if history is not None and (history.is_dir() or not history.parent.is_dir()):
@@ -189,6 +200,9 @@ def _chat(args: argparse.Namespace) -> int:
             print(json.dumps(entry), flush=True)
         else:
             print(f"robot> {turn.reply}", flush=True)
+    if args.ik_memory:
+        kept = engine.save_ik_memory()
+        print(f"bt-vla: {kept} IK solutions kept in {args.ik_memory}", file=sys.stderr)
     return 0
 
 

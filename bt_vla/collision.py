@@ -109,6 +109,30 @@ def arm_geometry(arm: Arm) -> ArmGeometry:
     return ArmGeometry(arm)
 
 
+_CHECKERS: dict[tuple, PathChecker] = {}
+_MAX_CHECKERS = 64
+
+
+def path_checker(
+    arm: Arm, boxes: tuple[Box, ...], base: pin.SE3, clearance: float, held: HeldBox | None = None
+) -> PathChecker:
+    """A checker for this arm among these boxes, reused while the same scene is decided again (building
+    one costs about a millisecond; checking a path about half of that)."""
+    key = (
+        id(arm),
+        boxes,
+        tuple(np.round(base.homogeneous, 9).ravel()),
+        clearance,
+        None if held is None else (held.id, held.size, tuple(np.round(held.in_hand.homogeneous, 9).ravel())),
+    )
+    checker = _CHECKERS.get(key)
+    if checker is None:
+        if len(_CHECKERS) >= _MAX_CHECKERS:
+            _CHECKERS.pop(next(iter(_CHECKERS)))
+        checker = _CHECKERS[key] = PathChecker(arm_geometry(arm), boxes, base, clearance, held)
+    return checker
+
+
 class PathChecker:
     """One arm among one set of scene boxes (plus, optionally, a held box), with the robot at ``base``."""
 
@@ -149,6 +173,12 @@ class PathChecker:
         for request in self.gd.collisionRequests:
             request.security_margin = clearance
         self.clearance = clearance
+        self._labels = [
+            ("held" if r == self.held_index else ("hand" if r in geometry.hand else "arm"), self.names[b])
+            for r, b in self.pairs
+        ]
+        self._state = [(True, clearance)] * len(self.pairs)
+        self._settings: tuple = ((), ())
 
     def check(
         self,
@@ -178,12 +208,17 @@ class PathChecker:
         return max(1, math.ceil(float(np.max(np.abs(q_to - q_from))) / resolution)) + 1
 
     def _activate(self, skip: set[tuple[str, str]], touch: set[tuple[str, str]]) -> None:
-        for index, (r, b) in enumerate(self.pairs):
-            box = self.names[b]
-            part = "held" if r == self.held_index else ("hand" if r in self.g.hand else "arm")
-            if (part, box) in skip:
-                self.gd.deactivateCollisionPair(index)
-            else:
+        settings = (tuple(sorted(skip)), tuple(sorted(touch)))
+        if settings == self._settings:
+            return
+        self._settings = settings
+        for index, label in enumerate(self._labels):
+            wanted = (label not in skip, 0.0 if label in touch else self.clearance)
+            if wanted == self._state[index]:
+                continue
+            self._state[index] = wanted
+            if wanted[0]:
                 self.gd.activateCollisionPair(index)
-                margin = 0.0 if (part, box) in touch else self.clearance
-                self.gd.collisionRequests[index].security_margin = margin
+            else:
+                self.gd.deactivateCollisionPair(index)
+            self.gd.collisionRequests[index].security_margin = wanted[1]

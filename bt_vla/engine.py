@@ -18,7 +18,9 @@ from py_trees.common import Status
 from bt_vla.clock import SimClock
 from bt_vla.confidence import Confidence, combine
 from bt_vla.context import RunContext
+from bt_vla.errors import IKMemoryError
 from bt_vla.executor import run_tree
+from bt_vla.ik_memory import IKMemory, load_memories, save_memories
 from bt_vla.intent import ParsedInstruction
 from bt_vla.kinematics import IKSolver
 from bt_vla.memory import Memory, Pending
@@ -42,12 +44,15 @@ class Engine:
         rules_dir: str | Path | None = None,
         trees_dir: str | Path | None = None,
         robot: str | None = None,
+        ik_memory: str | Path | None = None,
     ):
         self.rules = rules or load_rules(rules_dir)
         self.library = TreeLibrary(trees_dir)
         self.robot_override = robot
         self.resolver = Resolver(self.rules)
         self._robots: dict[tuple, tuple[Robot, dict[str, IKSolver]]] = {}
+        self.ik_memory_path = Path(ik_memory) if ik_memory is not None else None
+        self._memories: dict[str, dict[str, IKMemory]] = {}  # robot name -> arm -> warm starts
 
     def load_scene(self, path: str | Path) -> Scene:
         return load_scene(path, fixed_classes=self.rules.lexicon.fixed_classes)
@@ -64,14 +69,41 @@ class Engine:
         if key not in self._robots:
             robot = load_robot(name, scene.robot_base)
             m = self.rules.motion
+            memories = self._memories_for(robot) if m.ik_warm_start else {}
             solvers = {
                 arm_name: IKSolver(
-                    arm, m.ik_tolerance, m.ik_max_iterations, m.ik_restarts, m.ik_time_budget_ms, m.ik_seed
+                    arm,
+                    m.ik_tolerance,
+                    m.ik_max_iterations,
+                    m.ik_restarts,
+                    m.ik_time_budget_ms,
+                    m.ik_seed,
+                    memory=memories.get(arm_name),
                 )
                 for arm_name, arm in robot.arms.items()
             }
             self._robots[key] = (robot, solvers)
         return self._robots[key]
+
+    def _memories_for(self, robot: Robot) -> dict[str, IKMemory]:
+        """One warm-start memory per arm, shared by every placement of the robot (solutions are kept in
+        the base frame), filled from ``ik_memory`` when that file exists."""
+        if robot.name not in self._memories:
+            memories = {name: IKMemory(robot.name, name) for name in robot.arms}
+            if self.ik_memory_path is not None:
+                load_memories(self.ik_memory_path, memories)
+            self._memories[robot.name] = memories
+        return self._memories[robot.name]
+
+    def save_ik_memory(self) -> int:
+        """Write the warm-start memory to ``ik_memory`` (one robot per file); returns the solutions kept."""
+        if self.ik_memory_path is None or not self._memories:
+            return 0
+        if len(self._memories) > 1:
+            raise IKMemoryError(f"{self.ik_memory_path}: one IK memory file holds one robot, this engine used several")
+        memories = next(iter(self._memories.values()))
+        save_memories(self.ik_memory_path, memories)
+        return sum(len(m) for m in memories.values())
 
     def run(self, instruction: str, scene: Scene, memory: Memory | None = None) -> DecisionRecord:
         """Decide and run one instruction. With ``memory`` (a conversation), start from the state it

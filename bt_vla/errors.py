@@ -32,5 +32,9 @@ class TreeLoadError(BtVlaError):
         super().__init__("\n".join(self.problems))
 
 
+class IKMemoryError(BtVlaError):
+    """A saved IK warm-start memory cannot be read or belongs to another robot."""
+
+
 class InstructionError(BtVlaError):
     """An instruction that cannot be used at all (for example, empty)."""

@@ -23,6 +23,7 @@ import eigenpy
 import numpy as np
 import pinocchio as pin
 
+from bt_vla.ik_memory import IKMemory
 from bt_vla.robot import Arm
 
 _TWO_PI = 2.0 * math.pi
@@ -55,6 +56,7 @@ class IKSolver:
         damping: float = 0.1,
         stall_ratio: float = 0.9,
         stall_iterations: int = 2,
+        memory: IKMemory | None = None,
     ):
         self.robot = robot
         self.model = robot.model
@@ -68,6 +70,7 @@ class IKSolver:
         self.damping = damping
         self.stall_ratio = stall_ratio
         self.stall_iterations = stall_iterations
+        self.memory = memory  # warm starts: remembered solutions near the target, tried after the seed
         self.lower = robot.lower.copy()
         self.upper = robot.upper.copy()
         self._wraps = (self.upper - self.lower) >= _TWO_PI - 1e-6
@@ -102,6 +105,8 @@ class IKSolver:
         target = (base.inverse() if base is not None else self.robot.base_inv) * target_in_scene
         seeds: list[tuple[str, np.ndarray]] = [("seed", np.asarray(q_seed, dtype=float))]
         seeds += [("warm", np.asarray(w, dtype=float)) for w in warm_seeds]
+        if self.memory is not None and not position_only:
+            seeds += [("warm", w) for w in self.memory.seeds(target)]
         best_err, best_q, best_kind = math.inf, seeds[0][1], "seed"
         iterations = restarts = 0
         attempt = 0
@@ -121,6 +126,9 @@ class IKSolver:
                 best_err, best_q, best_kind = err, q, kind
             if solved or time.perf_counter() > deadline:
                 break
+        if self.memory is not None and not position_only and best_err <= self.tolerance:
+            self.memory.remember(target, best_q)  # in the base frame: still valid after the base moves
+            self.memory.hits += best_kind == "warm"
         pin.framesForwardKinematics(self.model, self.data, best_q)
         gap = self.data.oMf[self.frame].translation - target.translation
         position_error = math.sqrt(float(gap.dot(gap)))

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from bt_vla.collision import Box, HeldBox, PathChecker, arm_geometry
+from bt_vla.collision import Box, HeldBox, PathChecker, path_checker
 from bt_vla.context import PoseSolution, RunContext
 from bt_vla.grasp import GraspCandidate, grasp_candidates, handover_point, place_poses
 from bt_vla.robot import Arm, floor_pose
@@ -194,25 +194,21 @@ def _checker(
 ) -> PathChecker:
     """A path checker for this arm and base among the world's objects (less ``without``, plus ``extra``),
     with ``held`` fixed to the hand; cached per run, as the same set serves several segments."""
-    key = (arm.arm_name, None if base is None else tuple(base.homogeneous.round(9).ravel()), without, extra, held)
+    world = ctx.world
+    key = (arm.arm_name, None if base is None else id(base), without, extra, held)
     checker = ctx.collision_checkers.get(key)
     if checker is None:
-        world = ctx.world
-        boxes = [
+        boxes = tuple(
             Box(o.id, o.position, o.size)
             for o in world.objects.values()
             if o.id not in without and o.id not in world.given
-        ]
+        )
         held_box = None
         if held is not None:
-            obj = ctx.world.objects[held]
+            obj = world.objects[held]
             held_box = HeldBox(held, obj.size, _held_in_hand(ctx, arm, held))
-        checker = PathChecker(
-            arm_geometry(arm),
-            [*boxes, *extra],
-            base or ctx.world.robot.base,
-            ctx.rules.safety.arm_clearance_m,
-            held_box,
+        checker = path_checker(
+            arm, (*boxes, *extra), base or world.robot.base, ctx.rules.safety.arm_clearance_m, held_box
         )
         ctx.collision_checkers[key] = checker
     return checker
