@@ -87,6 +87,18 @@ def _parser() -> argparse.ArgumentParser:
     show.add_argument("tree", help="tree file or bundled tree name (pick_up)")
     show.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
+    rep = sub.add_parser(
+        "replay",
+        help="replay a decision record's plan on the robot model and check it",
+        description="Walk the joint paths of a decision record (bt-vla run --json) on the robot model: each "
+        "step must start where the last ended, stay within the joint limits and below the velocity limits. "
+        "Prints each step's duration, peak speed and the hand position it reaches.",
+    )
+    rep.add_argument("record", help="a decision record JSON file, or - for stdin")
+    rep.add_argument("--robot", help="robot config (default: the record's robot)")
+    rep.add_argument("--scene", help="scene whose robot placement to use (default: the robot config's)")
+    rep.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
     nodes = sub.add_parser("nodes", help="list the node types trees may use, with their parameters")
     nodes.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
     return p
@@ -120,7 +132,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return EXIT_BAD_INPUT
     try:
-        commands = {"run": _run, "chat": _chat, "parse": _parse, "check": _check, "show": _show, "nodes": _nodes}
+        commands = {
+            "run": _run,
+            "chat": _chat,
+            "parse": _parse,
+            "check": _check,
+            "show": _show,
+            "nodes": _nodes,
+            "replay": _replay,
+        }
         return commands[args.command](args)
     except BtVlaError as exc:
         print(f"bt-vla: error: {exc}", file=sys.stderr)
@@ -203,6 +223,33 @@ def _chat(args: argparse.Namespace) -> int:
     if args.ik_memory:
         kept = engine.save_ik_memory()
         print(f"bt-vla: {kept} IK solutions kept in {args.ik_memory}", file=sys.stderr)
+    return 0
+
+
+def _replay(args: argparse.Namespace) -> int:
+    from bt_vla.replay import replay
+    from bt_vla.robot import load_robot
+    from bt_vla.scene import load_scene
+
+    try:
+        text = sys.stdin.read() if args.record == "-" else Path(args.record).read_text()
+        record = json.loads(text)
+    except (OSError, json.JSONDecodeError) as exc:
+        raise BtVlaError(f"{args.record}: cannot read a decision record: {exc}") from exc
+    if not isinstance(record, dict):
+        raise BtVlaError(f"{args.record}: not a decision record (a JSON object)")
+    name = args.robot or record.get("robot") or "panda"
+    base = load_scene(_scene_path(args.scene)).robot_base if args.scene else None
+    result = replay(record, load_robot(name, base))
+    for step in result.steps:
+        print(
+            f"{step.action:<14} {step.arm:<6} {step.waypoints:>4} waypoints {step.duration_s:>6.1f} s  "
+            f"peak speed {step.peak_speed_ratio:>4.0%} of the limit  hand at {step.hand}"
+        )
+    print(
+        f"replayed {len(result.steps)} steps of {name} in {result.duration_s:.1f} s; "
+        f"peak joint speed {result.peak_speed_ratio:.0%} of the velocity limits"
+    )
     return 0
 
 

@@ -204,6 +204,13 @@ class PathChecker:
                         return Contact(self.names[pair.first], self.names[pair.second], t, q)
         return None
 
+    def clear_at(
+        self, q: np.ndarray, skip: Iterable[tuple[str, str]] = (), touch: Iterable[tuple[str, str]] = ()
+    ) -> bool:
+        """Is the configuration ``q`` itself free (same pair rules as ``check``)?"""
+        self._activate(set(skip), set(touch))
+        return not pin.computeCollisions(self.g.model, self.g.data, self.gm, self.gd, q, True)
+
     def configurations_checked(self, q_from: np.ndarray, q_to: np.ndarray, resolution: float) -> int:
         return max(1, math.ceil(float(np.max(np.abs(q_to - q_from))) / resolution)) + 1
 

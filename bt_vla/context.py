@@ -26,6 +26,8 @@ class PoseSolution:
     object_id: str | None = None
     arm: str | None = None  # which arm's joints ``q`` are
     base: pin.SE3 | None = None  # where the base must stand for ``q`` to reach ``pose`` (None: where it is)
+    name: str | None = None
+    via: list[np.ndarray] = field(default_factory=list)  # joint waypoints to pass on the way to ``q``
 
 
 @dataclass

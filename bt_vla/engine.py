@@ -69,7 +69,7 @@ class Engine:
         if key not in self._robots:
             robot = load_robot(name, scene.robot_base)
             m = self.rules.motion
-            memories = self._memories_for(robot) if m.ik_warm_start else {}
+            memories = self._memories_for(robot) if m.ik_warm_start != "off" else {}
             solvers = {
                 arm_name: IKSolver(
                     arm,
@@ -79,6 +79,7 @@ class Engine:
                     m.ik_time_budget_ms,
                     m.ik_seed,
                     memory=memories.get(arm_name),
+                    warm_first=m.ik_warm_start == "first",
                 )
                 for arm_name, arm in robot.arms.items()
             }

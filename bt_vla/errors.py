@@ -36,5 +36,9 @@ class IKMemoryError(BtVlaError):
     """A saved IK warm-start memory cannot be read or belongs to another robot."""
 
 
+class ReplayError(BtVlaError):
+    """A record cannot be replayed: it is not a decision record, or its plan breaks a limit."""
+
+
 class InstructionError(BtVlaError):
     """An instruction that cannot be used at all (for example, empty)."""

@@ -29,38 +29,42 @@ class IKMemory:
         self.cell_m = cell_m
         self.per_cell = per_cell
         self.max_cells = max_cells
-        self._cells: OrderedDict[tuple, list[tuple[np.ndarray, np.ndarray]]] = OrderedDict()
+        self._cells: OrderedDict[tuple, list[tuple[tuple[float, ...], np.ndarray]]] = OrderedDict()
         self.hits = 0  # solves that took a remembered seed and succeeded from it
 
     def __len__(self) -> int:
         return sum(len(v) for v in self._cells.values())
 
     def _orientation(self, rotation: np.ndarray) -> tuple[int, ...]:
-        return tuple(int(v) for v in np.round(rotation[:, 1:3].T.ravel()))  # tool y and z, rounded
+        return tuple(np.rint(rotation[:, 1:3].T.ravel()).astype(int).tolist())  # tool y and z, rounded
 
     def _cell(self, position: np.ndarray) -> tuple[int, int, int]:
         c = self.cell_m
         return (math.floor(position[0] / c), math.floor(position[1] / c), math.floor(position[2] / c))
 
     def seeds(self, target: pin.SE3, count: int = 3) -> list[np.ndarray]:
-        """Remembered solutions for targets near ``target`` (its cell and the 26 around it, same
-        orientation bucket), nearest first."""
+        """Remembered solutions for targets near ``target`` (same orientation bucket), nearest first:
+        from its own grid cell when that has any, else from the 26 cells around it."""
         p = target.translation
+        px, py, pz = float(p[0]), float(p[1]), float(p[2])
         orient = self._orientation(target.rotation)
         cx, cy, cz = self._cell(p)
-        found: list[tuple[float, np.ndarray]] = []
-        for dx in (-1, 0, 1):
-            for dy in (-1, 0, 1):
-                for dz in (-1, 0, 1):
-                    for where, q in self._cells.get((cx + dx, cy + dy, cz + dz, orient), ()):
-                        found.append((float(np.sum((where - p) ** 2)), q))
-        found.sort(key=lambda e: e[0])
-        return [q for _, q in found[:count]]
+        entries = self._cells.get((cx, cy, cz, orient))
+        if entries is None:
+            entries = []
+            for dx in (-1, 0, 1):
+                for dy in (-1, 0, 1):
+                    for dz in (-1, 0, 1):
+                        entries.extend(self._cells.get((cx + dx, cy + dy, cz + dz, orient), ()))
+            if not entries:
+                return []
+        ranked = sorted(entries, key=lambda e: (e[0][0] - px) ** 2 + (e[0][1] - py) ** 2 + (e[0][2] - pz) ** 2)
+        return [q for _, q in ranked[:count]]
 
     def remember(self, target: pin.SE3, q: np.ndarray) -> None:
         key = (*self._cell(target.translation), self._orientation(target.rotation))
         entries = self._cells.pop(key, [])
-        entries.insert(0, (target.translation.copy(), np.array(q, dtype=float)))
+        entries.insert(0, (tuple(float(v) for v in target.translation), np.array(q, dtype=float)))
         del entries[self.per_cell :]
         self._cells[key] = entries  # most recently used cells last
         while len(self._cells) > self.max_cells:
@@ -93,13 +97,13 @@ class IKMemory:
             )
         for i, e in enumerate(data.get("entries", [])):
             try:
-                p, q = np.array(e["p"], dtype=float), np.array(e["q"], dtype=float)
+                p, q = tuple(float(v) for v in e["p"]), np.array(e["q"], dtype=float)
                 orient = tuple(int(v) for v in e["o"])
             except (KeyError, TypeError, ValueError) as exc:
                 raise IKMemoryError(f"{source}: entry {i} is malformed: {exc}") from exc
-            if p.shape != (3,) or len(orient) != 6 or not np.all(np.isfinite(q)):
+            if len(p) != 3 or len(orient) != 6 or not np.all(np.isfinite(q)):
                 raise IKMemoryError(f"{source}: entry {i} is malformed")
-            key = (*self._cell(p), orient)
+            key = (*self._cell(np.array(p)), orient)
             self._cells.setdefault(key, []).append((p, q))
             del self._cells[key][self.per_cell :]
 

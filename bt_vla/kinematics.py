@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 import eigenpy
@@ -40,6 +40,7 @@ class IKResult:
     restarts: int  # random restarts run (warm-start seeds are not counted)
     time_ms: float
     seed_used: str = "seed"  # "seed", "warm" (a remembered solution) or "random"
+    rejected: int = 0  # solutions found but refused by ``accept`` (e.g. in collision)
 
 
 class IKSolver:
@@ -57,6 +58,7 @@ class IKSolver:
         stall_ratio: float = 0.9,
         stall_iterations: int = 2,
         memory: IKMemory | None = None,
+        warm_first: bool = False,
     ):
         self.robot = robot
         self.model = robot.model
@@ -70,7 +72,8 @@ class IKSolver:
         self.damping = damping
         self.stall_ratio = stall_ratio
         self.stall_iterations = stall_iterations
-        self.memory = memory  # warm starts: remembered solutions near the target, tried after the seed
+        self.memory = memory  # warm starts: remembered solutions near the target
+        self.warm_first = warm_first  # try the nearest remembered solution before the seed (fastest)
         self.lower = robot.lower.copy()
         self.upper = robot.upper.copy()
         self._wraps = (self.upper - self.lower) >= _TWO_PI - 1e-6
@@ -95,22 +98,28 @@ class IKSolver:
         warm_seeds: Iterable[np.ndarray] = (),
         time_budget_ms: float | None = None,
         base: pin.SE3 | None = None,
+        accept: Callable[[np.ndarray], bool] | None = None,
     ) -> IKResult:
         """Solve for the end-effector pose ``target_in_scene``; with ``position_only`` the hand's
         orientation is free. ``warm_seeds`` are tried after ``q_seed`` and before random restarts; ``base``
-        solves for the robot standing somewhere else (a planned base move)."""
+        solves for the robot standing somewhere else (a planned base move); ``accept`` can refuse a
+        solution (a configuration in collision), and the search goes on from the next seed."""
         start = time.perf_counter()
         budget = self.time_budget_ms if time_budget_ms is None else time_budget_ms
         deadline = start + budget / 1e3 if budget > 0 else math.inf
         target = (base.inverse() if base is not None else self.robot.base_inv) * target_in_scene
         seeds: list[tuple[str, np.ndarray]] = [("seed", np.asarray(q_seed, dtype=float))]
         seeds += [("warm", np.asarray(w, dtype=float)) for w in warm_seeds]
-        if self.memory is not None and not position_only:
-            seeds += [("warm", w) for w in self.memory.seeds(target)]
+        memory = self.memory if not position_only else None
+        if memory is not None and self.warm_first:
+            seeds[:0] = [("warm", w) for w in memory.seeds(target, 1)]
         best_err, best_q, best_kind = math.inf, seeds[0][1], "seed"
-        iterations = restarts = 0
+        iterations = restarts = rejected = 0
         attempt = 0
         while True:
+            if attempt == len(seeds) and memory is not None and not self.warm_first:
+                seeds += [("warm", w) for w in memory.seeds(target)]  # looked up only once the seed failed
+                memory = None
             if attempt < len(seeds):
                 kind, q0 = seeds[attempt]
                 q0 = q0.clip(self.lower, self.upper)
@@ -122,6 +131,9 @@ class IKSolver:
             attempt += 1
             q, err, used, solved = self._descend(q0, target, position_only, deadline)
             iterations += used
+            if solved and accept is not None and not accept(q):
+                rejected += 1  # reaches the pose, but e.g. the elbow would be in the table: keep looking
+                continue
             if err < best_err:
                 best_err, best_q, best_kind = err, q, kind
             if solved or time.perf_counter() > deadline:
@@ -141,6 +153,7 @@ class IKSolver:
             restarts=restarts,
             time_ms=(time.perf_counter() - start) * 1e3,
             seed_used=best_kind,
+            rejected=rejected,
         )
 
     def _descend(

@@ -8,6 +8,7 @@ from where it stands tries base placements around the object (``base_placement``
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -62,7 +63,10 @@ def solve_chain(
     object_id: str | None,
     arm: Arm | None = None,
     base: pin.SE3 | None = None,
+    rules: dict[str, tuple] | None = None,
 ) -> ChainResult:
+    """Solve the poses in order, each seeded from the last. With ``rules`` (pose name -> path checker,
+    skip, touch), a solution whose configuration is in collision is refused and IK searches on."""
     arm = arm or ctx.world.arm
     solver = ctx.solvers[arm.arm_name]
     shoulder = arm.shoulder_in_scene(base)
@@ -84,19 +88,27 @@ def solve_chain(
             )
         if not in_workspace(ctx, point, base):
             return ChainResult(False, solutions, f"{name} pose {_fmt(point)} is outside the workspace box", total_ms)
-        result = solver.solve(pose, q, base=base)
+        accept = None
+        if rules and name in rules and ctx.rules.motion.collision_check:
+            checker, skip, touch = rules[name]
+
+            def accept(q_try: np.ndarray, checker=checker, skip=skip, touch=touch) -> bool:
+                return checker.clear_at(q_try, skip, touch)
+
+        result = solver.solve(pose, q, base=base, accept=accept)
         total_ms += result.time_ms
         ctx.ik_ms += result.time_ms
         if not result.success:
+            in_collision = f", {result.rejected} more in collision" if result.rejected else ""
             return ChainResult(
                 False,
                 solutions,
                 f"no IK solution for {name} pose {_fmt(point)}: residual {result.error:.2g} after "
-                f"{result.restarts} restarts ({result.time_ms:.1f} ms)",
+                f"{result.restarts} restarts ({result.time_ms:.1f} ms){in_collision}",
                 total_ms,
             )
         worst = max(worst, result.error)
-        solutions[name] = PoseSolution(pose, result.q, result.error, object_id, arm.arm_name, base)
+        solutions[name] = PoseSolution(pose, result.q, result.error, object_id, arm.arm_name, base, name=name)
         q = result.q
     return ChainResult(True, solutions, f"IK {len(poses)} poses in {total_ms:.1f} ms, error {worst:.1g}", total_ms)
 
@@ -128,8 +140,10 @@ def plan_grasp(ctx: RunContext, obj: SceneObject) -> tuple[GraspPlan | None, lis
     plan = _grasp_from(ctx, obj, None, failures)
     robot = ctx.world.robot
     if plan is None and robot.mobile and ctx.world.held is None:
-        for base, travel in base_placements(ctx, np.array(obj.position)):
-            plan = _grasp_from(ctx, obj, base, [])
+        placements = base_placements(ctx, np.array(obj.position))
+        nearest: list[tuple[str, str]] = []
+        for base, travel in placements:
+            plan = _grasp_from(ctx, obj, base, [] if nearest else nearest)
             if plan is not None:
                 x, y, yaw = floor_pose(base)
                 ctx.reasons.append(
@@ -138,7 +152,12 @@ def plan_grasp(ctx: RunContext, obj: SceneObject) -> tuple[GraspPlan | None, lis
                 )
                 break
         else:
-            failures.append(("base placement", "no base pose around the object is clear and in reach"))
+            if not placements:
+                failures.append(("base placement", "no base pose around the object is clear of furniture"))
+            else:
+                x, y, yaw = floor_pose(placements[0][0])
+                why = "; ".join(group_failures(nearest))
+                failures.append((f"from the nearest base placement [{x:.2f}, {y:.2f}]", why or "nothing fits"))
     if plan is None:
         return None, group_failures(failures)
     plan = GraspPlan(plan.candidate, plan.arm, plan.chain, plan.base, tuple(group_failures(failures)))
@@ -165,7 +184,9 @@ def _grasps_from(
                 failures.append((label, f"{candidate.width:.3f} m does not fit the {opening:.3f} m gripper"))
                 continue
             start = ctx.world.q_of(arm)
-            chain = solve_chain(ctx, list(candidate.poses().items()), start, obj.id, arm, base)
+            ctx.pending_grasp = candidate.grasp
+            rules = grasp_rules(ctx, arm, base, obj) if ctx.rules.motion.collision_check else None
+            chain = solve_chain(ctx, list(candidate.poses().items()), start, obj.id, arm, base, rules)
             if chain.ok:
                 contact = check_grasp_paths(ctx, arm, base, start, chain, obj, candidate)
                 if contact is None:
@@ -263,30 +284,86 @@ def check_grasp_paths(
         return None
     s = chain.solutions
     ctx.pending_grasp = candidate.grasp
-    under = [o.id for o in ctx.world.objects.values() if supports(o, obj)]
-    hand_near = tuple(("hand", oid) for oid in under)  # fingertips may close just above the surface
-    lifted_off = tuple(("held", oid) for oid in under)  # the object starts the lift resting on it
-    free = _checker(ctx, arm, base, (), (), None)
-    carrying = _checker(ctx, arm, base, (obj.id,), (), obj.id)
-    return _check_segments(
+    rules = grasp_rules(ctx, arm, base, obj)
+    contact = _check_segments(
         ctx,
         arm,
         base,
         [
-            ("pre_grasp", start, s["pre_grasp"].q, free, ()),
-            ("grasp", s["pre_grasp"].q, s["grasp"].q, free, (("hand", obj.id),), hand_near),
-            ("lift", s["grasp"].q, s["lift"].q, carrying, lifted_off, hand_near),
+            ("grasp", s["pre_grasp"].q, s["grasp"].q, *rules["grasp"]),
+            ("lift", s["grasp"].q, s["lift"].q, *rules["lift"]),
         ],
     )
+    return contact or _approach(ctx, arm, base, start, s["pre_grasp"], rules["pre_grasp"][0])
 
 
-def base_placements(ctx: RunContext, point: np.ndarray) -> list[tuple[pin.SE3, float]]:
+def grasp_rules(ctx: RunContext, arm: Arm, base: pin.SE3 | None, obj: SceneObject) -> dict[str, tuple]:
+    """Per grasp pose (and the path into it): the checker, the pairs skipped and the pairs that may touch.
+    The hand may touch the target on the way to the grasp and close its fingertips just above the surface
+    under it; the lift carries the target, which starts it resting on that surface."""
+    under = [o.id for o in ctx.world.objects.values() if supports(o, obj)]
+    hand_near = tuple(("hand", oid) for oid in under)
+    lifted_off = tuple(("held", oid) for oid in under)
+    free = _checker(ctx, arm, base, (), (), None)
+    carrying = _checker(ctx, arm, base, (obj.id,), (), obj.id)
+    return {
+        "pre_grasp": (free, (), ()),
+        "grasp": (free, (("hand", obj.id),), hand_near),
+        "lift": (carrying, lifted_off, hand_near),
+    }
+
+
+VIA_RAISE_M = 0.12  # a detour lifts the hand this far above the pre-grasp or above where it starts
+
+
+def _approach(
+    ctx: RunContext, arm: Arm, base: pin.SE3 | None, start: np.ndarray, goal: PoseSolution, checker: PathChecker
+) -> str | None:
+    """The path from where the arm is to the first pose: straight in joint space if that is clear, else
+    through a via pose with the hand raised (above the goal, then above the start), kept on ``goal.via``."""
+    contact = _check_segments(ctx, arm, base, [(goal_name(goal), start, goal.q, checker, ())])
+    if contact is None or not ctx.rules.motion.collision_check:
+        return contact
+    up = np.array([0.0, 0.0, VIA_RAISE_M])
+    here = arm.ee_pose(start, base)
+    above_goal = pin.SE3(goal.pose.rotation, goal.pose.translation + up)
+    above_here = pin.SE3(here.rotation, here.translation + up)
+    solver = ctx.solvers[arm.arm_name]
+    # each via is seeded from the joints it must stay close to: above the goal from the goal's, above the
+    # start from the start's, so the short legs stay short and only the high leg reconfigures the arm
+    for detour in ([above_goal], [above_here], [above_here, above_goal]):
+        if not all(in_workspace(ctx, p.translation, base) for p in detour):
+            continue
+        vias: list[np.ndarray] = []
+        for pose in detour:
+            seed = goal.q if pose is above_goal else start
+            result = solver.solve(pose, seed, base=base)
+            ctx.ik_ms += result.time_ms
+            if not result.success:
+                break
+            vias.append(result.q)
+        else:
+            points = [start, *vias, goal.q]
+            segments = [("via", a, b, checker, ()) for a, b in itertools.pairwise(points[:-1])]
+            segments.append((goal_name(goal), points[-2], goal.q, checker, ()))
+            if _check_segments(ctx, arm, base, segments) is None:
+                goal.via = vias
+                return None
+    return contact
+
+
+def goal_name(solution: PoseSolution) -> str:
+    return solution.name or "the first pose"
+
+
+def base_placements(ctx: RunContext, point: np.ndarray, start: pin.SE3 | None = None) -> list[tuple[pin.SE3, float]]:
     """Base poses from which ``point`` is in front of the robot at the configured stand-off, clear of the
-    furniture on the floor, within the allowed travel; shortest travel first."""
+    furniture on the floor, within the allowed travel from ``start`` (default: where the base is now);
+    shortest travel first."""
     robot = ctx.world.robot
     mobile = robot.config.mobile_base
     assert mobile is not None
-    x0, y0, _ = floor_pose(robot.base)
+    x0, y0, _ = floor_pose(start or robot.base)
     z = float(robot.base.translation[2])
     toward_robot = math.atan2(y0 - float(point[1]), x0 - float(point[0]))
     floor_objects = [o for o in ctx.world.objects.values() if o.bottom < 0.3 and o.fixed]
@@ -422,7 +499,7 @@ def place_at_spots(ctx: RunContext, obj: SceneObject, spots: list[np.ndarray]) -
     poses = list(place_poses(hand, np.array(obj.position), goal, ctx.rules.motion).items())
     if not (chain.out_of_reach and ctx.world.robot.mobile):
         return chain
-    for new_base, travel in base_placements(ctx, goal):
+    for new_base, travel in base_placements(ctx, goal, start=base):
         moved = _place_chain(ctx, poses, seed, obj, new_base, goal)
         if moved.ok:
             x, y, yaw = floor_pose(new_base)
@@ -435,11 +512,30 @@ def place_at_spots(ctx: RunContext, obj: SceneObject, spots: list[np.ndarray]) -
 
 
 def plan_handover(ctx: RunContext, obj: SceneObject, user: np.ndarray) -> ChainResult:
-    """Hand poses that offer the object to the person at ``user`` and then back away."""
+    """Hand poses that offer the object to the person at ``user`` and then back away; a mobile robot
+    that cannot offer it from where it will stand drives to face the person first."""
     carried = _carried_from(ctx, obj)
     if carried is None:
         return _not_carried(obj)
     hand, seed, base = carried
+    chain = _handover_chain(ctx, obj, user, hand, seed, base)
+    if chain.ok or not ctx.world.robot.mobile:
+        return chain
+    for new_base, travel in base_placements(ctx, user, start=base):
+        moved = _handover_chain(ctx, obj, user, hand, seed, new_base)
+        if moved.ok:
+            x, y, yaw = floor_pose(new_base)
+            ctx.reasons.append(
+                f"the person is out of reach; planned a base move of {travel:.2f} m to [{x:.2f}, {y:.2f}] facing "
+                f"{math.degrees(yaw):.0f} deg before handing over"
+            )
+            return moved
+    return chain
+
+
+def _handover_chain(
+    ctx: RunContext, obj: SceneObject, user: np.ndarray, hand: pin.SE3, seed: np.ndarray, base: pin.SE3 | None
+) -> ChainResult:
     shoulder = ctx.world.arm.shoulder_in_scene(base)
     point = handover_point(shoulder, user, ctx.rules.motion)
     back = shoulder - point

@@ -141,7 +141,7 @@ class Motion:
     ik_restarts: int
     ik_time_budget_ms: float
     ik_seed: int
-    ik_warm_start: bool
+    ik_warm_start: str  # off | after_seed | first
     collision_check: bool
     collision_resolution_rad: float
     tick_s: float
@@ -327,6 +327,16 @@ def _merge(base: Any, over: Any) -> Any:
             merged[key] = _merge(base[key], value) if key in base else value
         return merged
     return over
+
+
+WARM_START_MODES = ("off", "after_seed", "first")
+
+
+def _choice(node: Any, key: str, choices: tuple[str, ...]) -> str:
+    value = _get(node, key, str, "one of " + ", ".join(choices))
+    if value not in choices:
+        raise RulesError(f"{where(node, key)}: {key}: must be one of {', '.join(choices)}, got {value!r}")
+    return str(value)
 
 
 def _bool(node: Any, key: str) -> bool:
@@ -575,7 +585,7 @@ def _motion(d: dict) -> Motion:
         ik_restarts=int(_num(ik, "restarts", 0, integer=True)),
         ik_time_budget_ms=_num(ik, "time_budget_ms", 0.0),
         ik_seed=int(_num(ik, "seed", 0, integer=True)),
-        ik_warm_start=_bool(ik, "warm_start"),
+        ik_warm_start=_choice(ik, "warm_start", WARM_START_MODES),
         collision_check=_bool(collision, "check"),
         collision_resolution_rad=_num(collision, "path_resolution_rad", 0.0, above=True),
         tick_s=_num(execution, "tick_s", 0.0, above=True),

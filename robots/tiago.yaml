@@ -6,9 +6,10 @@ model:
   urdf: tiago_description/robots/tiago.urdf
 joints: [torso_lift_joint, arm_1_joint, arm_2_joint, arm_3_joint, arm_4_joint, arm_5_joint, arm_6_joint,
          arm_7_joint]
-tool_frame:                      # grasp point of the hand; z = approach direction (the frame's x axis)
-  name: tiago_tcp
+tool_frame:                      # z = approach direction (hand_grasping_frame's x axis), 7 cm out from the
+  name: tiago_tcp                # palm so the open fingers stay clear of the table under a top grasp
   parent: hand_grasping_frame
+  xyz: [0.07, 0.0, 0.0]
   rpy: [0.0, 1.5707963267948966, 0.0]
 end_effector: tiago_tcp
 gripper: {joints: [], max_opening_m: 0.09, payload_kg: 2.0}

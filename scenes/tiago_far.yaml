@@ -1,4 +1,4 @@
-# TIAGo in a room: the cup sits on a table two metres ahead, far out of the arm's reach, and a cabinet
+# TIAGo in a room: the cup sits on a low (60 cm) table two metres ahead, far out of the arm's reach, and a cabinet
 # stands on the floor beside the table. The robot must drive to the table first.
 scene: tiago_far
 robot: {name: tiago}
@@ -8,8 +8,8 @@ objects:
     class: table
     categories: [furniture, surface]
     color: brown
-    position: [2.3, 0.0, 0.36]
-    size: [0.7, 1.2, 0.72]
+    position: [2.3, 0.0, 0.30]
+    size: [0.7, 1.2, 0.60]
     confidence: 0.99
     fixed: true
   - id: cabinet
@@ -25,7 +25,7 @@ objects:
     aliases: [mug]
     categories: [container, dishware]
     color: red
-    position: [2.05, 0.2, 0.77]
+    position: [2.05, 0.2, 0.65]
     size: [0.07, 0.07, 0.10]
     confidence: 0.95
     weight: 0.25

@@ -103,14 +103,16 @@ class Action(Leaf):
         return self.succeed(f"{self.node_type} done")
 
     # path helpers ------------------------------------------------------------------------------
-    def joint_path(self, q_goal: np.ndarray) -> list[np.ndarray]:
+    def joint_path(self, q_goal: np.ndarray, start: np.ndarray | None = None) -> list[np.ndarray]:
+        """Straight in joint space from ``start`` (default: where the arm is), one waypoint per tick, as
+        fast as ``velocity_scale`` of the slowest joint's limit allows."""
         world = self.ctx.world
-        robot = world.arm
-        speed = robot.velocity_limit * self.ctx.rules.safety.velocity_scale
+        q0 = world.q if start is None else start
+        speed = world.arm.velocity_limit * self.ctx.rules.safety.velocity_scale
         tick = max(self.ctx.rules.motion.tick_s, 1e-6)
-        delta = q_goal - world.q
+        delta = q_goal - q0
         steps = max(1, math.ceil(float(np.max(np.abs(delta) / np.maximum(speed, 1e-6))) / tick))
-        return [world.q + delta * (k / steps) for k in range(1, steps + 1)]
+        return [q0 + delta * (k / steps) for k in range(1, steps + 1)]
 
     def drive_to(self, goal: pin.SE3) -> None:
         """Plan the base drive to ``goal`` (turn, go straight, turn; speeds from the robot config) and put a
@@ -161,7 +163,10 @@ class MoveTo(Action):
         solution = self.ctx.poses[name]
         if solution.base is not None and not solution.base.isApprox(self.ctx.world.robot.base, 1e-9):
             self.drive_to(solution.base)
-        self.waypoints = self.joint_path(solution.q)
+        self.waypoints = []
+        for via in solution.via:  # a detour planned around an obstacle
+            self.waypoints += self.joint_path(via, start=self.waypoints[-1] if self.waypoints else None)
+        self.waypoints += self.joint_path(solution.q, start=self.waypoints[-1] if self.waypoints else None)
 
     def progress(self) -> str:
         return f"moving to {self.pose_name or self.params['pose']}"

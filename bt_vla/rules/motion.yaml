@@ -16,7 +16,9 @@ ik:
   restarts: 30            # restarts (spread over the joint box) after the seeded attempt
   time_budget_ms: 0       # per pose; 0 = bounded by the restart count only, so runs are reproducible
   seed: 7                 # RNG seed of the restarts, so runs are deterministic
-  warm_start: true        # seed IK with remembered solutions for nearby targets (see --ik-memory)
+  # remembered solutions for nearby targets (see --ik-memory): after_seed = tried when the seed fails
+  # (runs stay reproducible), first = tried before the seed (faster, bench/ik_warm_start.py), or off
+  warm_start: after_seed
 
 collision:
   check: true             # check every planned joint path against the scene boxes (coal)
