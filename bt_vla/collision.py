@@ -211,6 +211,17 @@ class PathChecker:
         self._activate(set(skip), set(touch))
         return not pin.computeCollisions(self.g.model, self.g.data, self.gm, self.gd, q, True)
 
+    def contact_at(
+        self, q: np.ndarray, skip: Iterable[tuple[str, str]] = (), touch: Iterable[tuple[str, str]] = ()
+    ) -> Contact | None:
+        """The contact at configuration ``q``, or None when it is free."""
+        if self.clear_at(q, skip, touch):
+            return None
+        for index, pair in enumerate(self.gm.collisionPairs):
+            if self.gd.collisionResults[index].isCollision():
+                return Contact(self.names[pair.first], self.names[pair.second], 1.0, q)
+        return None
+
     def configurations_checked(self, q_from: np.ndarray, q_to: np.ndarray, resolution: float) -> int:
         return max(1, math.ceil(float(np.max(np.abs(q_to - q_from))) / resolution)) + 1
 

@@ -89,17 +89,27 @@ def solve_chain(
         if not in_workspace(ctx, point, base):
             return ChainResult(False, solutions, f"{name} pose {_fmt(point)} is outside the workspace box", total_ms)
         accept = None
+        contacts: list = []
         if rules and name in rules and ctx.rules.motion.collision_check:
             checker, skip, touch = rules[name]
 
-            def accept(q_try: np.ndarray, checker=checker, skip=skip, touch=touch) -> bool:
-                return checker.clear_at(q_try, skip, touch)
+            def accept(q_try: np.ndarray, checker=checker, skip=skip, touch=touch, contacts=contacts) -> bool:
+                contact = checker.contact_at(q_try, skip, touch)
+                if contact is not None:
+                    contacts.append(contact)
+                return contact is None
 
         result = solver.solve(pose, q, base=base, accept=accept)
         total_ms += result.time_ms
         ctx.ik_ms += result.time_ms
         if not result.success:
-            in_collision = f", {result.rejected} more in collision" if result.rejected else ""
+            in_collision = ""
+            if contacts:
+                hit = contacts[0]
+                in_collision = (
+                    f"; the {result.rejected} solutions found all collide, e.g. {hit.robot_body} would hit "
+                    f"{hit.scene_body}"
+                )
             return ChainResult(
                 False,
                 solutions,
