@@ -246,7 +246,7 @@ class Reachable(Leaf):
                 ctx.check("reachable", False, detail)
                 return self.fail(detail)
             arm = f" with the {plan.arm.arm_name} arm" if len(ctx.world.robot.arms) > 1 else ""
-            detail = f"{obj.id} grasp {plan.candidate.name}{arm}: {plan.chain.detail}"
+            detail = f"{obj.id} grasp {plan.candidate.name}{arm}: {plan.chain.detail}{_clear(ctx)}"
             if plan.base is not None:
                 x, y, yaw = floor_pose(plan.base)
                 detail += f" after driving to [{x:.2f}, {y:.2f}, {math.degrees(yaw):.0f} deg]"
@@ -266,5 +266,11 @@ class Reachable(Leaf):
                 return self.fail("the scene has no 'user' point")
             chain = plan_handover(ctx, obj, np.array(user))
             detail = f"handing {obj.id} over: {chain.detail}"
+        if chain.ok:
+            detail += _clear(ctx)
         ctx.check("reachable", chain.ok, detail)
         return self.succeed(detail) if chain.ok else self.fail(detail)
+
+
+def _clear(ctx) -> str:
+    return ", paths collision-free" if ctx.rules.motion.collision_check else ""
