@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: demo test install install-dev lint bench clean
+.PHONY: demo test install install-dev lint bench bench-robots clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +30,13 @@ test: install-dev lint
 bench: install
 	$(BIN)/python bench/decision_latency.py
 	$(BIN)/python bench/language_accuracy.py
+
+# IK (TRAC-IK's method), collision checks and warm starts: about four minutes on two cores
+bench-robots: install
+	$(BIN)/python bench/ik_benchmark.py
+	$(BIN)/python bench/ik_benchmark.py --robot talos --robot tiago --budgets 5
+	$(BIN)/python bench/collision_benchmark.py
+	$(BIN)/python bench/ik_warm_start.py
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info .pytest_cache .ruff_cache
