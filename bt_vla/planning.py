@@ -295,6 +295,13 @@ def check_grasp_paths(
     s = chain.solutions
     ctx.pending_grasp = candidate.grasp
     rules = grasp_rules(ctx, arm, base, obj)
+    already = rules["pre_grasp"][0].contact_at(start)
+    if already is not None:
+        return (
+            f"the {arm.label} is already in collision where it starts: {already.robot_body} is within "
+            f"{ctx.rules.safety.arm_clearance_m * 100:.1f} cm of {already.scene_body} "
+            "(is the scene's robot.base right?)"
+        )
     contact = _check_segments(
         ctx,
         arm,

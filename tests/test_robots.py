@@ -334,3 +334,18 @@ def test_bad_collision_and_warm_start_rules_are_refused(tmp_path, file, edit, me
 def test_unknown_robot_names_the_bundled_ones():
     with pytest.raises(RobotConfigError, match="bundled robots: panda, talos, tiago, ur5"):
         load_robot("r2d2")
+
+
+def test_an_arm_that_starts_in_collision_says_so(engine):
+    # a box around the Panda's home hand: nothing can start from there
+    block = {
+        "id": "crate",
+        "class": "crate",
+        "position": [0.31, 0.0, 0.49],
+        "size": [0.2, 0.2, 0.2],
+        "confidence": 0.9,
+        "fixed": True,
+    }
+    r = engine.run("pick up the cup", obstacle_scene(block))
+    assert r.decision == "safety_error"
+    assert "already in collision where it starts" in r.safety[-1]["detail"] and "crate" in r.safety[-1]["detail"]
