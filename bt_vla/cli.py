@@ -96,7 +96,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     rep.add_argument("record", help="a decision record JSON file, or - for stdin")
     rep.add_argument("--robot", help="robot config (default: the record's robot)")
-    rep.add_argument("--scene", help="scene whose robot placement to use (default: the robot config's)")
+    rep.add_argument("--scene", help="scene whose robot placement to use (default: the record's start)")
     rep.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
     nodes = sub.add_parser("nodes", help="list the node types trees may use, with their parameters")
@@ -166,16 +166,19 @@ def _scene_path(value: str) -> Path:
     return resolve_named(value, scenes_dir())
 
 
+def _check_robot_option(args: argparse.Namespace) -> None:
+    if getattr(args, "robot", None) is not None and not args.robot.strip():
+        raise BtVlaError("--robot: needs a robot name (panda, ur5, talos, tiago) or a config path")
+
+
 def _run(args: argparse.Namespace) -> int:
     from bt_vla.engine import Engine
     from bt_vla.summary import format_summary
 
+    _check_robot_option(args)
     engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot, ik_memory=args.ik_memory)
     scene = engine.load_scene(_scene_path(args.scene))
     record = engine.run(args.instruction, scene)
-    if args.ik_memory:
-        kept = engine.save_ik_memory()
-        print(f"bt-vla: {kept} IK solutions kept in {args.ik_memory}", file=sys.stderr)
     try:
         if args.json:
             sys.stdout.write(record.to_json() + "\n")
@@ -184,13 +187,27 @@ def _run(args: argparse.Namespace) -> int:
         sys.stdout.flush()
     except BrokenPipeError:  # the reader (head, a closed pipe) left early: not our error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    _save_ik_memory(engine, args)
     return record.exit_code
+
+
+def _save_ik_memory(engine, args: argparse.Namespace) -> None:
+    """After the record is out: a memory that cannot be saved is a warning, not a lost decision."""
+    if not args.ik_memory:
+        return
+    try:
+        kept = engine.save_ik_memory()
+    except BtVlaError as exc:
+        print(f"bt-vla: warning: {exc}", file=sys.stderr)
+        return
+    print(f"bt-vla: {kept} IK solutions kept in {args.ik_memory}", file=sys.stderr)
 
 
 def _chat(args: argparse.Namespace) -> int:
     from bt_vla.dialogue import Session
     from bt_vla.engine import Engine
 
+    _check_robot_option(args)
     engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot, ik_memory=args.ik_memory)
     scene = engine.load_scene(_scene_path(args.scene))
     history = Path(args.history) if args.history else None
@@ -220,9 +237,7 @@ def _chat(args: argparse.Namespace) -> int:
             print(json.dumps(entry), flush=True)
         else:
             print(f"robot> {turn.reply}", flush=True)
-    if args.ik_memory:
-        kept = engine.save_ik_memory()
-        print(f"bt-vla: {kept} IK solutions kept in {args.ik_memory}", file=sys.stderr)
+    _save_ik_memory(engine, args)
     return 0
 
 
@@ -240,15 +255,22 @@ def _replay(args: argparse.Namespace) -> int:
         raise BtVlaError(f"{args.record}: not a decision record (a JSON object)")
     name = args.robot or record.get("robot") or "panda"
     base = load_scene(_scene_path(args.scene)).robot_base if args.scene else None
-    result = replay(record, load_robot(name, base))
+    try:
+        result = replay(record, load_robot(name, base))
+    except BtVlaError as exc:
+        raise type(exc)(f"{args.record}: {exc}") from exc
+    if not result.steps:
+        print(f"nothing to replay: the plan of {args.record} moves nothing (decision {record.get('decision')})")
+        return 0
     for step in result.steps:
+        what = "base at" if step.part == "base" else "hand at"
         print(
-            f"{step.action:<14} {step.arm:<6} {step.waypoints:>4} waypoints {step.duration_s:>6.1f} s  "
-            f"peak speed {step.peak_speed_ratio:>4.0%} of the limit  hand at {step.hand}"
+            f"{step.action:<14} {step.part:<6} {step.waypoints:>4} waypoints {step.duration_s:>6.1f} s  "
+            f"peak speed {step.peak_speed_ratio:>4.0%} of the limit  {what} {step.reached}"
         )
     print(
         f"replayed {len(result.steps)} steps of {name} in {result.duration_s:.1f} s; "
-        f"peak joint speed {result.peak_speed_ratio:.0%} of the velocity limits"
+        f"peak speed {result.peak_speed_ratio:.0%} of the velocity limits"
     )
     return 0
 

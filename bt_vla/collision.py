@@ -68,10 +68,15 @@ class ArmGeometry:
         full_geometry = pin.buildGeomFromUrdf(
             robot.full_model, str(robot.config.urdf), pin.COLLISION, package_dirs=[share]
         )
+        # the fingers are checked open: the hand goes in open and only closes on the object, so open is
+        # the widest they ever are near anything else
+        reference = robot.models.reference.copy()
+        full = robot.full_model
+        for name in arm.gripper.joints:
+            joint = full.joints[full.getJointId(name)]
+            reference[joint.idx_q] = full.upperPositionLimit[joint.idx_q]
         if locked:
-            model, geometry = pin.buildReducedModel(
-                robot.full_model, full_geometry, list(locked), robot.models.reference
-            )
+            model, geometry = pin.buildReducedModel(full, full_geometry, list(locked), reference)
         else:
             model, geometry = robot.full_model, full_geometry
         if model.nq != arm.model.nq or [model.names[i] for i in range(1, model.njoints)] != arm.joint_names:

@@ -54,6 +54,7 @@ class RunContext:
     collision_checkers: dict[tuple, Any] = field(default_factory=dict)  # PathChecker per arm, base, box set
     collision_configs: int = 0  # configurations checked for collisions in this run
     pending_grasp: pin.SE3 | None = None  # the grasp whose paths are being checked
+    grasp_failures: dict[str, list[str]] = field(default_factory=dict)  # object -> why no grasp works
 
     @property
     def solver(self) -> IKSolver:

@@ -18,7 +18,7 @@ from py_trees.common import Status
 from bt_vla.clock import SimClock
 from bt_vla.confidence import Confidence, combine
 from bt_vla.context import RunContext
-from bt_vla.errors import IKMemoryError
+from bt_vla.errors import IKMemoryError, RobotConfigError
 from bt_vla.executor import run_tree
 from bt_vla.ik_memory import IKMemory, load_memories, save_memories
 from bt_vla.intent import ParsedInstruction
@@ -28,7 +28,7 @@ from bt_vla.parser import parse, scene_vocabulary
 from bt_vla.planning import GraspPlan
 from bt_vla.record import DecisionRecord
 from bt_vla.resolve import Resolution, Resolver
-from bt_vla.robot import Robot, floor_pose, load_robot, pose_from_xyz_rpy
+from bt_vla.robot import Robot, floor_pose, load_robot, load_robot_config, pose_from_xyz_rpy
 from bt_vla.rulebase import RuleBase, load_rules
 from bt_vla.scene import Scene, load_scene, scene_from_dict
 from bt_vla.tree_loader import TreeLibrary
@@ -52,6 +52,10 @@ class Engine:
         self.resolver = Resolver(self.rules)
         self._robots: dict[tuple, tuple[Robot, dict[str, IKSolver]]] = {}
         self.ik_memory_path = Path(ik_memory) if ik_memory is not None else None
+        if self.ik_memory_path is not None:
+            where = self.ik_memory_path
+            if where.is_dir() or not where.parent.is_dir():
+                raise IKMemoryError(f"{where}: --ik-memory needs a file in an existing folder")
         self._memories: dict[str, dict[str, IKMemory]] = {}  # robot name -> arm -> warm starts
 
     def load_scene(self, path: str | Path) -> Scene:
@@ -65,9 +69,17 @@ class Engine:
     def robot_for(self, scene: Scene) -> tuple[Robot, dict[str, IKSolver]]:
         """The robot the scene names (or ``--robot``), placed at the scene's base, with one IK solver per arm."""
         name = self.robot_override or scene.robot_name or DEFAULT_ROBOT
-        key = (name, scene.robot_base)
+        base = scene.robot_base
+        if base is not None and scene.robot_name and name != scene.robot_name:
+            # the scene placed another robot: stand where it stood (x, y, heading) at this robot's own height
+            own = self._config(name, scene).base
+            base = (base[0], base[1], own[2], 0.0, 0.0, base[5])
+        key = (name, base)
         if key not in self._robots:
-            robot = load_robot(name, scene.robot_base)
+            try:
+                robot = load_robot(name, base)
+            except RobotConfigError as exc:
+                raise RobotConfigError(f"{scene.source}: robot: {exc}") from exc
             m = self.rules.motion
             memories = self._memories_for(robot) if m.ik_warm_start != "off" else {}
             solvers = {
@@ -86,11 +98,17 @@ class Engine:
             self._robots[key] = (robot, solvers)
         return self._robots[key]
 
+    def _config(self, name: str, scene: Scene):
+        try:
+            return load_robot_config(name)
+        except RobotConfigError as exc:
+            raise RobotConfigError(f"{scene.source}: robot: {exc}") from exc
+
     def _memories_for(self, robot: Robot) -> dict[str, IKMemory]:
         """One warm-start memory per arm, shared by every placement of the robot (solutions are kept in
         the base frame), filled from ``ik_memory`` when that file exists."""
         if robot.name not in self._memories:
-            memories = {name: IKMemory(robot.name, name) for name in robot.arms}
+            memories = {name: IKMemory(robot.name, name, limits=(a.lower, a.upper)) for name, a in robot.arms.items()}
             if self.ik_memory_path is not None:
                 load_memories(self.ik_memory_path, memories)
             self._memories[robot.name] = memories
@@ -103,7 +121,10 @@ class Engine:
         if len(self._memories) > 1:
             raise IKMemoryError(f"{self.ik_memory_path}: one IK memory file holds one robot, this engine used several")
         memories = next(iter(self._memories.values()))
-        save_memories(self.ik_memory_path, memories)
+        try:
+            save_memories(self.ik_memory_path, memories)
+        except OSError as exc:
+            raise IKMemoryError(f"{self.ik_memory_path}: cannot save the IK memory: {exc}") from exc
         return sum(len(m) for m in memories.values())
 
     def run(self, instruction: str, scene: Scene, memory: Memory | None = None) -> DecisionRecord:
@@ -129,8 +150,17 @@ class Engine:
 
         confidence = self._confidence(parsed.language_confidence, resolution, world)
         ctx = RunContext(world=world, rules=self.rules, solvers=solvers, confidence=confidence)
+        base = world.robot.base
+        start = {
+            "base": [*map(float, base.translation), *map(float, pin.rpy.matrixToRpy(base.rotation))],
+            "q": {name: [float(v) for v in world.q_of(arm)] for name, arm in world.robot.arms.items()},
+        }
         ctx.reasons.extend(resolution.reasons)
-        run = _Run(instruction, scene, robot, parsed, resolution, confidence, ctx, resolution.question)
+        if scene.robot_name and robot.name != scene.robot_name:
+            ctx.reasons.append(
+                f"the scene was made for {scene.robot_name}; {robot.name} stands where it stood, at its own height"
+            )
+        run = _Run(instruction, scene, robot, parsed, resolution, confidence, ctx, resolution.question, start)
         if run.question is None and confidence.overall < self.rules.thresholds.low:
             run.question = _low_confidence_question(instruction, confidence, resolution, world)
             ctx.reasons.append(
@@ -233,7 +263,9 @@ class Engine:
             robot=run.robot.name,
             unknown_words=list(run.parsed.unknown_words),
             grounding=[g.to_dict() for g in run.resolution.groundings],
-            grasps=[_grasp_entry(oid, plan) for oid, (_, plan) in ctx.grasps.items()],
+            grasps=[_grasp_entry(oid, plan) for oid, (_, plan) in ctx.grasps.items()]
+            + [{"object": oid, "chosen": None, "rejected": why} for oid, why in ctx.grasp_failures.items()],
+            start=run.start,
         )
 
 
@@ -249,6 +281,7 @@ class _Run:
     confidence: Confidence
     ctx: RunContext
     question: str | None
+    start: dict
     tasks: list[str] = field(default_factory=list)
     statuses: list[Status] = field(default_factory=list)
     trace: list[dict] = field(default_factory=list)

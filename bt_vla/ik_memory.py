@@ -23,9 +23,18 @@ SCHEMA = "bt_vla.ik_memory/1"
 
 
 class IKMemory:
-    def __init__(self, robot: str, arm: str, cell_m: float = 0.05, per_cell: int = 4, max_cells: int = 20_000):
+    def __init__(
+        self,
+        robot: str,
+        arm: str,
+        cell_m: float = 0.05,
+        per_cell: int = 4,
+        max_cells: int = 20_000,
+        limits: tuple[np.ndarray, np.ndarray] | None = None,
+    ):
         self.robot = robot
         self.arm = arm
+        self.limits = limits  # joint limits: loaded solutions outside them are refused
         self.cell_m = cell_m
         self.per_cell = per_cell
         self.max_cells = max_cells
@@ -64,7 +73,11 @@ class IKMemory:
     def remember(self, target: pin.SE3, q: np.ndarray) -> None:
         key = (*self._cell(target.translation), self._orientation(target.rotation))
         entries = self._cells.pop(key, [])
-        entries.insert(0, (tuple(float(v) for v in target.translation), np.array(q, dtype=float)))
+        where = tuple(float(v) for v in target.translation)
+        q = np.array(q, dtype=float)
+        # the same target solved the same way again moves to the front instead of filling a slot
+        entries = [e for e in entries if not (np.allclose(e[0], where, atol=1e-4) and np.allclose(e[1], q, atol=1e-6))]
+        entries.insert(0, (where, q))
         del entries[self.per_cell :]
         self._cells[key] = entries  # most recently used cells last
         while len(self._cells) > self.max_cells:
@@ -95,14 +108,26 @@ class IKMemory:
                 f"{source}: saved for robot {data.get('robot')!r} arm {data.get('arm')!r}, "
                 f"not {self.robot!r} arm {self.arm!r}"
             )
-        for i, e in enumerate(data.get("entries", [])):
+        entries = data.get("entries")
+        if not isinstance(entries, list):
+            raise IKMemoryError(f"{source}: arm {self.arm!r}: 'entries' must be a list")
+        for i, e in enumerate(entries):
+            where = f"{source}: arm {self.arm!r}: entries[{i}]"
             try:
                 p, q = tuple(float(v) for v in e["p"]), np.array(e["q"], dtype=float)
                 orient = tuple(int(v) for v in e["o"])
             except (KeyError, TypeError, ValueError) as exc:
-                raise IKMemoryError(f"{source}: entry {i} is malformed: {exc}") from exc
-            if len(p) != 3 or len(orient) != 6 or not np.all(np.isfinite(q)):
-                raise IKMemoryError(f"{source}: entry {i} is malformed")
+                raise IKMemoryError(f"{where}: needs 'p' (3 numbers), 'o' (6 integers) and 'q': {exc}") from exc
+            if len(p) != 3 or not all(math.isfinite(v) for v in p) or len(orient) != 6:
+                raise IKMemoryError(f"{where}: 'p' must be 3 finite numbers and 'o' 6 integers")
+            if q.ndim != 1 or not np.all(np.isfinite(q)):
+                raise IKMemoryError(f"{where}: 'q' must be a list of finite joint values")
+            if self.limits is not None:
+                lower, upper = self.limits
+                if q.shape != lower.shape:
+                    raise IKMemoryError(f"{where}: 'q' has {len(q)} joint values, the arm has {len(lower)}")
+                if np.any(q < lower - 1e-9) or np.any(q > upper + 1e-9):
+                    raise IKMemoryError(f"{where}: 'q' is outside the arm's joint limits")
             key = (*self._cell(np.array(p)), orient)
             self._cells.setdefault(key, []).append((p, q))
             del self._cells[key][self.per_cell :]

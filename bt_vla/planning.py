@@ -81,7 +81,8 @@ def solve_chain(
             return ChainResult(
                 False,
                 solutions,
-                f"{name} pose {_fmt(point)} is {distance:.2f} m from the shoulder, beyond the "
+                f"{name} pose {_fmt(point)} is {distance:.{3 if round(distance, 3) > arm.reach_m else 5}f} m from "
+                "the shoulder, beyond the "
                 f"{arm.reach_m:.3f} m reach of {arm.label}",
                 total_ms,
                 out_of_reach=True,
@@ -103,20 +104,18 @@ def solve_chain(
         total_ms += result.time_ms
         ctx.ik_ms += result.time_ms
         if not result.success:
-            in_collision = ""
             if contacts:
                 hit = contacts[0]
-                in_collision = (
-                    f"; the {result.rejected} solutions found all collide, e.g. {hit.robot_body} would hit "
-                    f"{hit.scene_body}"
+                detail = (
+                    f"no collision-free IK solution for {name} pose {_fmt(point)}: all {result.rejected} found "
+                    f"collide, e.g. {hit.robot_body} would hit {hit.scene_body} ({result.time_ms:.1f} ms)"
                 )
-            return ChainResult(
-                False,
-                solutions,
-                f"no IK solution for {name} pose {_fmt(point)}: residual {result.error:.2g} after "
-                f"{result.restarts} restarts ({result.time_ms:.1f} ms){in_collision}",
-                total_ms,
-            )
+            else:
+                detail = (
+                    f"no IK solution for {name} pose {_fmt(point)}: residual {result.error:.2g} after "
+                    f"{result.restarts} restarts ({result.time_ms:.1f} ms)"
+                )
+            return ChainResult(False, solutions, detail, total_ms)
         worst = max(worst, result.error)
         solutions[name] = PoseSolution(pose, result.q, result.error, object_id, arm.arm_name, base, name=name)
         q = result.q
@@ -132,12 +131,14 @@ def group_failures(failures: list[tuple[str, str]]) -> list[str]:
 
 
 def arms_nearest_first(ctx: RunContext, point: np.ndarray, base: pin.SE3 | None = None) -> list[Arm]:
-    """The arm holding something must do the job; otherwise the arm whose hand is nearest goes first."""
+    """The arm holding something must do the job; otherwise the nearer arm goes first: the one whose hand,
+    in its home posture, is nearer (so an object on the robot's right is the right arm's, wherever the
+    arms happen to be)."""
     world = ctx.world
     if world.held is not None:
         return [world.arm]
     arms = list(world.robot.arms.values())
-    return sorted(arms, key=lambda a: float(np.linalg.norm(a.ee_pose(world.q_of(a), base).translation - point)))
+    return sorted(arms, key=lambda a: float(np.linalg.norm(a.ee_pose(a.q_home, base).translation - point)))
 
 
 def plan_grasp(ctx: RunContext, obj: SceneObject) -> tuple[GraspPlan | None, list[str]]:
@@ -191,7 +192,13 @@ def _grasps_from(
         for candidate in grasp_candidates(obj, ctx.rules.motion, opening, limits.gripper_margin_m, shoulder):
             label = f"{arm.arm_name} {candidate.name}" if several else candidate.name
             if not candidate.fits:
-                failures.append((label, f"{candidate.width:.3f} m does not fit the {opening:.3f} m gripper"))
+                failures.append(
+                    (
+                        label,
+                        f"{candidate.width:.3f} m (+{limits.gripper_margin_m:.3f} m margin) does not fit the "
+                        f"{opening:.3f} m gripper",
+                    )
+                )
                 continue
             start = ctx.world.q_of(arm)
             ctx.pending_grasp = candidate.grasp
@@ -516,7 +523,9 @@ def place_at_spots(ctx: RunContext, obj: SceneObject, spots: list[np.ndarray]) -
     poses = list(place_poses(hand, np.array(obj.position), goal, ctx.rules.motion).items())
     if not (chain.out_of_reach and ctx.world.robot.mobile):
         return chain
-    for new_base, travel in base_placements(ctx, goal, start=base):
+    placements = base_placements(ctx, goal, start=base)
+    nearest: ChainResult | None = None
+    for new_base, travel in placements:
         moved = _place_chain(ctx, poses, seed, obj, new_base, goal)
         if moved.ok:
             x, y, yaw = floor_pose(new_base)
@@ -525,7 +534,19 @@ def place_at_spots(ctx: RunContext, obj: SceneObject, spots: list[np.ndarray]) -
                 f" facing {math.degrees(yaw):.0f} deg before placing"
             )
             return moved
-    return chain
+        nearest = nearest or moved
+    return _with_base_attempt(chain, placements, nearest)
+
+
+def _with_base_attempt(
+    chain: ChainResult, placements: list[tuple[pin.SE3, float]], nearest: ChainResult | None
+) -> ChainResult:
+    """The failure from where the robot stands, plus what the nearest base placement ran into."""
+    if not placements or nearest is None:
+        return ChainResult(False, {}, f"{chain.detail}; no base pose near it is clear of furniture", chain.time_ms)
+    x, y, _ = floor_pose(placements[0][0])
+    detail = f"{chain.detail}; from the nearest base placement [{x:.2f}, {y:.2f}]: {nearest.detail}"
+    return ChainResult(False, {}, detail, chain.time_ms)
 
 
 def plan_handover(ctx: RunContext, obj: SceneObject, user: np.ndarray) -> ChainResult:
@@ -538,8 +559,11 @@ def plan_handover(ctx: RunContext, obj: SceneObject, user: np.ndarray) -> ChainR
     chain = _handover_chain(ctx, obj, user, hand, seed, base)
     if chain.ok or not ctx.world.robot.mobile:
         return chain
-    for new_base, travel in base_placements(ctx, user, start=base):
+    placements = base_placements(ctx, user, start=base)
+    nearest: ChainResult | None = None
+    for new_base, travel in placements:
         moved = _handover_chain(ctx, obj, user, hand, seed, new_base)
+        nearest = nearest or moved
         if moved.ok:
             x, y, yaw = floor_pose(new_base)
             ctx.reasons.append(
@@ -547,7 +571,7 @@ def plan_handover(ctx: RunContext, obj: SceneObject, user: np.ndarray) -> ChainR
                 f"{math.degrees(yaw):.0f} deg before handing over"
             )
             return moved
-    return chain
+    return _with_base_attempt(chain, placements, nearest)
 
 
 def _handover_chain(

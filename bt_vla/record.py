@@ -43,6 +43,7 @@ class DecisionRecord:
     unknown_words: list[str] = field(default_factory=list)
     grounding: list[dict[str, Any]] = field(default_factory=list)
     grasps: list[dict[str, Any]] = field(default_factory=list)  # per object: the grasp chosen, and why not others
+    start: dict[str, Any] = field(default_factory=dict)  # where the plan starts: base pose and each arm's joints
     schema: str = SCHEMA
 
     def to_dict(self) -> dict[str, Any]:

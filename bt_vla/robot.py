@@ -194,13 +194,22 @@ class Robot:
 
     def __init__(self, config: RobotConfig, base: pin.SE3 | None = None):
         self.config = config
-        models = _models(
-            str(config.urdf),
-            str(config.srdf or ""),
-            config.lock_joints,
-            tuple(a.tool_frame for a in config.arms if a.tool_frame is not None),
-            tuple(a.joints for a in config.arms),
-        )
+        try:
+            models = _models(
+                str(config.urdf),
+                str(config.srdf or ""),
+                config.lock_joints,
+                tuple(a.tool_frame for a in config.arms if a.tool_frame is not None),
+                tuple(a.joints for a in config.arms),
+            )
+        except RobotConfigError as exc:
+            raise RobotConfigError(f"{config.source}: {exc}") from exc
+        for arm_config in config.arms:
+            for joint in arm_config.gripper.joints:
+                if not models.full.existJointName(joint):
+                    raise RobotConfigError(
+                        f"{config.source}: gripper: joints: {joint!r} is not a joint of {config.urdf.name}"
+                    )
         self.full_model = models.full
         self.q_home_full = self._home_full(config, models)
         self.home_base = base if base is not None else pose_from_xyz_rpy(config.base)
@@ -287,9 +296,9 @@ def _models(
     for joints in arm_joints:
         for name in joints:
             if not full.existJointName(name):
-                raise RobotConfigError(f"arms: joints: {name!r} is not a joint of {Path(urdf).name}")
+                raise RobotConfigError(f"joints: {name!r} is not a joint of {Path(urdf).name}")
             if full.joints[full.getJointId(name)].nq != 1:
-                raise RobotConfigError(f"arms: joints: {name!r} is not a one-axis joint; IK moves those only")
+                raise RobotConfigError(f"joints: {name!r} is not a one-axis joint; IK moves those only")
         if joints:
             locked = [j for j in range(1, full.njoints) if full.names[j] not in joints]
         else:

@@ -1,5 +1,5 @@
 # TALOS standing at a table (soles on the floor, pelvis at 1.02 m): a cup to its right, a bottle to its
-# left. Each is reached with the arm on its side.
+# left. Each is reached with the nearer arm: the one on its side.
 scene: talos_table
 robot: {name: talos}
 user: [0.9, -0.6, 1.1]

@@ -34,14 +34,16 @@ def kitchen(engine):
     return engine.load_scene(SCENES / "kitchen.yaml")
 
 
-def run_cli(*args: str, cwd: Path = ROOT, entry: str = "cli.py") -> subprocess.CompletedProcess:
+def run_cli(
+    *args: str, cwd: Path = ROOT, entry: str = "cli.py", input: str | None = None
+) -> subprocess.CompletedProcess:
     """Run the real CLI: ``python cli.py ...`` from the checkout, or the installed ``bt-vla`` script."""
     if entry == "cli.py":
         cmd = [sys.executable, str(ROOT / "cli.py"), *args]
     else:
         cmd = [str(Path(sys.executable).parent / "bt-vla"), *args]
     env = {**os.environ, "PYTHONIOENCODING": "utf-8"}
-    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=120, env=env)
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=120, env=env, input=input)
 
 
 def run_json(*args: str) -> tuple[dict, subprocess.CompletedProcess]:

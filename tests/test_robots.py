@@ -265,7 +265,7 @@ def test_plan_paths_replay_within_the_velocity_limits(engine, kitchen):
     limit = engine.rules.safety.velocity_scale
     assert len(result.steps) == 6 and 0 < result.peak_speed_ratio <= limit + 1e-9
     grasp_step = result.steps[1]
-    np.testing.assert_allclose(grasp_step.hand[:2], kitchen.get("red_cup").position[:2], atol=1e-3)
+    np.testing.assert_allclose(grasp_step.reached[:2], kitchen.get("red_cup").position[:2], atol=1e-3)
     for step in r["plan"]:
         if "path" in step:
             assert step["q"] == pytest.approx(step["path"]["q"][-1], abs=1e-5)  # the target ends the path
@@ -273,6 +273,7 @@ def test_plan_paths_replay_within_the_velocity_limits(engine, kitchen):
     hurried = json.loads(json.dumps(r))
     moving = next(s for s in hurried["plan"] if "path" in s and len(s["path"]["q"]) > 2)
     moving["path"]["q"] = moving["path"]["q"][-1:]  # the whole move in one tick
+    moving["duration_s"] = moving["path"]["dt_s"]
     with pytest.raises(ReplayError, match="of its velocity limit"):
         replay(hurried, robot)
     jumpy = json.loads(json.dumps(r))
@@ -286,7 +287,7 @@ def test_cli_replay_reads_a_record_and_refuses_garbage(tmp_path):
     record = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--json").stdout
     (tmp_path / "r.json").write_text(record)
     ok = run_cli("replay", str(tmp_path / "r.json"))
-    assert ok.returncode == 0 and "replayed 3 steps of panda" in ok.stdout and "peak joint speed" in ok.stdout
+    assert ok.returncode == 0 and "replayed 3 steps of panda" in ok.stdout and "peak speed" in ok.stdout
     (tmp_path / "bad.json").write_text('{"decision": "x"}')
     bad = run_cli("replay", str(tmp_path / "bad.json"))
     assert bad.returncode == 2 and "has no 'plan' list" in bad.stderr
@@ -349,3 +350,125 @@ def test_an_arm_that_starts_in_collision_says_so(engine):
     r = engine.run("pick up the cup", obstacle_scene(block))
     assert r.decision == "safety_error"
     assert "already in collision where it starts" in r.safety[-1]["detail"] and "crate" in r.safety[-1]["detail"]
+
+
+def test_open_fingers_are_checked_against_neighbours(engine):
+    """The hand goes in open: neighbours 6 mm beside the cup along the closing axis are hit by the open
+    fingers (closed, they would clear), so no grasp is collision-free."""
+    near = [
+        {
+            "id": f"can_{k}",
+            "class": "can",
+            "position": [0.45, 0.061 * k, 0.05],
+            "size": [0.06, 0.06, 0.1],
+            "confidence": 0.9,
+        }
+        for k in (1, -1)
+    ]
+    r = engine.run("pick up the cup", obstacle_scene(*near))
+    assert r.decision == "safety_error"
+    detail = r.safety[-1]["detail"]
+    assert "finger would hit can_" in detail and "no collision-free IK solution for grasp" in detail
+    (entry,) = r.grasps
+    assert entry["object"] == "cup" and entry["chosen"] is None and entry["rejected"]
+
+
+def test_ik_memory_paths_are_checked_first_and_a_failed_save_keeps_the_record(tmp_path):
+    missing = run_cli(
+        "run", "pick up the red cup", "--scene", "kitchen", "--ik-memory", str(tmp_path / "no" / "m.json")
+    )
+    assert missing.returncode == 2 and "--ik-memory needs a file in an existing folder" in missing.stderr
+    folder = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--ik-memory", str(tmp_path))
+    assert folder.returncode == 2
+    unsaveable = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--json", "--ik-memory", "/proc/m.json")
+    assert unsaveable.returncode == 0 and json.loads(unsaveable.stdout)["outcome"] == "success"
+    assert "warning: /proc/m.json: cannot save the IK memory" in unsaveable.stderr
+
+
+def test_ik_memory_keeps_one_copy_and_refuses_bad_entries(tmp_path):
+    path = tmp_path / "m.json"
+    for _ in range(3):
+        assert run_cli("run", "pick up the red cup", "--scene", "kitchen", "--ik-memory", str(path)).returncode == 0
+    saved = json.loads(path.read_text())
+    assert len(saved["arms"][0]["entries"]) == 3  # the same three poses, not nine
+    arm = load_arm("panda")
+    for bad, message in (
+        ({"q": [1.0, 2.0]}, "'q' has 2 joint values, the arm has 7"),
+        ({"q": [100.0] * 7}, "outside the arm's joint limits"),
+        ({"p": [0.1, "x", 0.2]}, r"entries\[0\]: needs 'p'"),
+    ):
+        data = json.loads(path.read_text())
+        data["arms"][0]["entries"][0].update(bad)
+        path.write_text(json.dumps(data))
+        with pytest.raises(IKMemoryError, match=message):
+            load_memories(path, {"arm": IKMemory("panda", "arm", limits=(arm.lower, arm.upper))})
+    data["arms"][0]["entries"] = None
+    path.write_text(json.dumps(data))
+    with pytest.raises(IKMemoryError, match="'entries' must be a list"):
+        load_memories(path, {"arm": IKMemory("panda", "arm")})
+
+
+def test_chat_turns_replay_from_where_the_last_turn_left_the_robot(tmp_path):
+    said = "pick up the red cup\nput it on the tray\npick up the bottle\nput it on the tray\n"
+    chat = run_cli("chat", "--scene", "talos_table", "--json", input=said)
+    turns = [json.loads(line) for line in chat.stdout.splitlines()]
+    assert [t["record"]["outcome"] for t in turns] == ["success"] * 4
+    assert turns[2]["record"]["grasps"][0]["arm"] == "left"  # the bottle on the left, even after the right arm moved
+    for i, turn in enumerate(turns):
+        path = tmp_path / f"turn{i}.json"
+        path.write_text(json.dumps(turn["record"]))
+        replayed = run_cli("replay", str(path))
+        assert replayed.returncode == 0 and "replayed 3 steps of talos" in replayed.stdout, replayed.stderr
+
+
+def test_replay_refuses_records_that_disagree_with_themselves(engine, kitchen, tmp_path):
+    good = engine.run("pick up the red cup", kitchen).to_dict()
+
+    def broken(change) -> str:
+        record = json.loads(json.dumps(good))
+        change(record)
+        path = tmp_path / "r.json"
+        path.write_text(json.dumps(record))
+        out = run_cli("replay", str(path))
+        assert out.returncode == 2, out.stdout
+        assert out.stderr.startswith(f"bt-vla: error: {path}: ")
+        return out.stderr
+
+    moves = [i for i, s in enumerate(good["plan"]) if "path" in s]
+    assert "path.dt_s must be positive" in broken(lambda r: r["plan"][moves[0]]["path"].update(dt_s=-0.1))
+    assert "is not the last waypoint" in broken(lambda r: r["plan"][moves[0]].update(q=[0.0] * 7))
+    assert "but the path takes" in broken(lambda r: r["plan"][moves[0]].update(duration_s=100))
+    assert "an arm motion without its 'path'" in broken(lambda r: r["plan"][moves[0]].pop("path"))
+    assert "must be numbers" in broken(lambda r: r["plan"][moves[0]]["path"]["q"][0].__setitem__(0, "x"))
+    wrong = run_cli("replay", "-", "--robot", "ur5", input=json.dumps(good))
+    assert wrong.returncode == 2 and "the record was made on 'panda', not 'ur5'" in wrong.stderr
+    asked = engine.run("pick up the cup", kitchen).to_dict()
+    nothing = run_cli("replay", "-", input=json.dumps(asked))
+    assert nothing.returncode == 0 and "nothing to replay" in nothing.stdout
+
+
+def test_replay_checks_base_drives_against_the_speed_limit(tmp_path):
+    record = json.loads(run_cli("run", "pick up the red cup", "--scene", "tiago_far", "--json").stdout)
+    nav = next(s for s in record["plan"] if s["action"] == "navigate")
+    assert "base at" in run_cli("replay", "-", input=json.dumps(record)).stdout
+    nav["duration_s"] = 1.0  # 1.46 m in a second
+    fast = run_cli("replay", "-", input=json.dumps(record))
+    assert fast.returncode == 2 and "faster than 0.3 m/s" in fast.stderr
+
+
+def test_a_place_out_of_reach_says_what_the_base_move_ran_into(engine):
+    scene = engine.load_scene(SCENES / "tiago_far.yaml")
+    r = engine.run("put the red cup on the cabinet", scene)
+    assert r.decision == "safety_error"
+    assert "from the nearest base placement" in r.safety[-1]["detail"]
+
+
+def test_robot_option_and_scene_robot_errors_name_the_source(tmp_path):
+    empty = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--robot", "")
+    assert empty.returncode == 2 and "--robot: needs a robot name" in empty.stderr
+    scene = tmp_path / "s.yaml"
+    scene.write_text((SCENES / "kitchen.yaml").read_text().replace("name: panda", "name: robby"))
+    unknown = run_cli("run", "pick up the red cup", "--scene", str(scene))
+    assert unknown.returncode == 2 and f"{scene}: robot: robot 'robby' not found" in unknown.stderr
+    other = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--robot", "tiago", "--json")
+    assert "the scene was made for panda; tiago stands where it stood" in " ".join(json.loads(other.stdout)["reasons"])

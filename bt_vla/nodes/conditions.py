@@ -242,6 +242,7 @@ class Reachable(Leaf):
         if purpose == "grasp":
             plan, failures = plan_grasp(ctx, obj)
             if plan is None:
+                ctx.grasp_failures[obj.id] = failures
                 detail = f"{obj.id} cannot be grasped: " + "; ".join(failures)
                 ctx.check("reachable", False, detail)
                 return self.fail(detail)
