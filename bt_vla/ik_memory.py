@@ -76,7 +76,7 @@ class IKMemory:
         where = tuple(float(v) for v in target.translation)
         q = np.array(q, dtype=float)
         # the same target solved the same way again moves to the front instead of filling a slot
-        entries = [e for e in entries if not (np.allclose(e[0], where, atol=1e-4) and np.allclose(e[1], q, atol=1e-6))]
+        entries = [e for e in entries if not (_near(e[0], where, 1e-4) and float(np.max(np.abs(e[1] - q))) < 1e-6)]
         entries.insert(0, (where, q))
         del entries[self.per_cell :]
         self._cells[key] = entries  # most recently used cells last
@@ -131,6 +131,10 @@ class IKMemory:
             key = (*self._cell(np.array(p)), orient)
             self._cells.setdefault(key, []).append((p, q))
             del self._cells[key][self.per_cell :]
+
+
+def _near(a: tuple[float, ...], b: tuple[float, ...], tol: float) -> bool:
+    return abs(a[0] - b[0]) < tol and abs(a[1] - b[1]) < tol and abs(a[2] - b[2]) < tol
 
 
 def load_memories(path: str | Path, memories: dict[str, IKMemory]) -> None:
