@@ -36,6 +36,7 @@ class RunContext:
     rules: RuleBase
     solvers: dict[str, IKSolver]  # per arm name
     confidence: Confidence | None = None
+    task: str | None = None  # the tree of the step being run (hazard rules name tasks)
     bindings: dict[str, str] = field(default_factory=dict)
     poses: dict[str, PoseSolution] = field(default_factory=dict)
     grasps: dict[str, tuple[tuple[float, ...], Any]] = field(default_factory=dict)  # id -> (position, GraspPlan)

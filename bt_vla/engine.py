@@ -173,6 +173,7 @@ class Engine:
         else:
             for step in resolution.steps:
                 run.tasks.append(step.tree)  # the record names the tree that ran ("move" runs place)
+                ctx.task = step.tree
                 root = self.library.instance(step.tree, ctx, step.params)
                 status = run_tree(root, ctx, run.trace)
                 run.statuses.append(status)

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from bt_vla.errors import RulesError
+from bt_vla.hazards import Hazard, parse_hazards
 from bt_vla.resources import rules_dir
 from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, where
 
@@ -122,6 +123,8 @@ class SafetyLimits:
     unknown_weight_kg: float
     guards: tuple[str, ...]
     action_timeouts_s: dict[str, float]
+    max_object_size_m: float = math.inf  # longest side of an object the gripper may take
+    hazards: tuple[Hazard, ...] = ()
 
     def timeout_for(self, action: str) -> float:
         return self.action_timeouts_s.get(action, self.action_timeouts_s["default"])
@@ -226,9 +229,11 @@ _SCHEMA: dict[str, Any] = {
             "gripper_margin_m": 0,
             "velocity_scale": 0,
             "unknown_weight_kg": 0,
+            "max_object_size_m": 0,
         },
         "guards": [],
         "action_timeouts_s": _ANY,
+        "hazards": _ANY,
     },
     "motion": {
         "grasp": {
@@ -557,6 +562,10 @@ def _safety(d: dict) -> SafetyLimits:
         unknown_weight_kg=_num(limits, "unknown_weight_kg", 0.0),
         guards=guards,
         action_timeouts_s=timeouts,
+        max_object_size_m=_num(limits, "max_object_size_m", 0.0, above=True)
+        if "max_object_size_m" in limits
+        else math.inf,
+        hazards=parse_hazards(d.get("hazards")),
     )
 
 

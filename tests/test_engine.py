@@ -64,7 +64,14 @@ def test_over_payload_refuses(engine):
     r = engine.run("pick up the anvil", scene(engine, "heavy_object"))
     assert r.decision == "safety_error" and r.exit_code == 4
     failed = [c for c in r.safety if not c["passed"]]
-    assert failed == [{"check": "payload", "passed": False, "detail": "anvil weighs 25 kg; limit 3 kg"}]
+    # the declarative hazard rule fires first, with the same numbers the payload check would give
+    assert failed == [
+        {
+            "check": "hazard",
+            "passed": False,
+            "detail": "over_payload: anvil weighs 25 kg; limit 3 kg: heavier than the arm may lift",
+        }
+    ]
     assert all(p["action"] == "hold_position" for p in r.plan)
     assert any("payload" in reason for reason in r.reasons)
 
@@ -128,7 +135,9 @@ def test_missing_destination_asks_where(engine, kitchen):
 def test_estop_in_scene_refuses(engine):
     s = cup_scene(estop=True)
     r = engine.run("pick up the cup", s)
-    assert r.decision == "safety_error" and any(c["check"] == "estop" and not c["passed"] for c in r.safety)
+    assert r.decision == "safety_error"
+    (failed,) = [c for c in r.safety if not c["passed"]]
+    assert failed["check"] == "hazard" and failed["detail"].startswith("estop_engaged: the emergency stop is engaged")
 
 
 def test_fixed_and_oversized_objects_refuse(engine, kitchen):
@@ -152,8 +161,9 @@ def test_crowded_destination_refuses_for_clearance(engine):
     s = cup_scene(tray, jar, id="cup", position=[0.45, 0.1, 0.05])
     r = engine.run("put the cup on the tray", s)
     assert r.decision == "safety_error"
-    assert r.safety[0]["check"] == "clearance" and "jar" in r.safety[0]["detail"]
-    assert "no other spot on tray is clear" in r.safety[0]["detail"]
+    (failed,) = [c for c in r.safety if not c["passed"]]
+    assert failed["check"] == "clearance" and "jar" in failed["detail"]
+    assert "no other spot on tray is clear" in failed["detail"]
     assert not r.plan or all(p["action"] == "hold_position" for p in r.plan)  # refused before anything moved
 
 
@@ -236,7 +246,7 @@ def test_put_in_a_container_rests_inside_it(engine, kitchen):
     assert (x, y) == pytest.approx(tray.position[:2], abs=1e-3)
     assert z - cup.size[2] / 2 == pytest.approx(table.top, abs=1e-6)  # on the table, inside the tray's rim
     r = engine.run("put the red cup in the blue cup", kitchen)
-    assert r.decision == "safety_error" and "does not fit in blue_cup" in r.safety[0]["detail"]
+    assert r.decision == "safety_error" and "does not fit in blue_cup" in r.safety[-1]["detail"]
 
 
 def test_bring_hands_the_object_over(engine, kitchen):

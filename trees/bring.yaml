@@ -14,6 +14,7 @@ root:
             - ground: {ref: $target, as: target}
             - ground: {ref: user, as: user}
             - confidence: {}
+            - hazard_free: {object: target, destination: user}
             - fallback:
                 name: pick_feasible
                 memory: true

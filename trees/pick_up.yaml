@@ -13,6 +13,7 @@ root:
           children:
             - ground: {ref: $target, as: target}
             - confidence: {}
+            - hazard_free: {object: target}
             - fallback:
                 name: held_or_pick
                 memory: true

@@ -17,6 +17,7 @@ root:
             - ground: {ref: $target, as: target}
             - ground: {ref: $destination, as: destination}
             - confidence: {}
+            - hazard_free: {object: target, destination: destination}
             - placement_clear: {object: target, destination: destination, placement: $placement, at: $spot}
             # prove the whole motion (pick if needed, then place) before anything moves
             - fallback:

@@ -12,6 +12,7 @@ import numpy as np
 from py_trees.common import Status
 
 from bt_vla.grasp import resting_centre
+from bt_vla.hazards import Situation, explain, first_hazard
 from bt_vla.nodes.base import Leaf
 from bt_vla.nodes.registry import Param, register
 from bt_vla.planning import boxes_gap, plan_grasp, plan_handover, plan_place
@@ -130,12 +131,59 @@ class GripperFits(Leaf):
         opening = self.ctx.world.arm.gripper.max_opening_m
         margin = self.ctx.rules.safety.gripper_margin_m
         narrowest = min(obj.size[0], obj.size[1])
-        passed = narrowest + margin <= opening
+        longest = max(obj.size)
+        most = self.ctx.rules.safety.max_object_size_m
+        passed = narrowest + margin <= opening and longest <= most
         detail = (
             f"{obj.id} is {narrowest:.3f} m at its narrowest; the gripper opens {opening:.3f} m (margin {margin} m)"
         )
+        if longest > most:
+            detail = f"{obj.id} is {longest:.3f} m long, over the {most:g} m largest object the gripper may take"
         self.ctx.check("gripper_fits", passed, detail)
         return self.succeed(detail) if passed else self.fail(detail)
+
+
+@register(
+    "hazard_free",
+    "condition",
+    {
+        "object": _OBJECT,
+        "destination": Param("str", default="", doc="symbol of the destination ('destination', 'user'), if any"),
+    },
+    doc="Refuse the task when a hazard rule of the rule base holds (metal into a microwave, a knife to a person...).",
+)
+class HazardFree(Leaf):
+    def step(self) -> Status:
+        ctx = self.ctx
+        hazards = ctx.rules.safety.hazards
+        situation = situation_for(ctx, self.object_for(self.params.get("object") or "target"), self._destination())
+        hazard = first_hazard(hazards, situation)
+        if hazard is not None:
+            detail = f"{hazard.name}: {explain(hazard, situation)}"
+            ctx.check("hazard", False, detail)
+            return self.fail(detail)
+        detail = f"no hazard rule applies to {ctx.task or 'this task'} ({len(hazards)} rules)"
+        ctx.check("hazard", True, detail)
+        return self.succeed(detail)
+
+    def _destination(self):
+        symbol = self.params.get("destination")
+        if not symbol:
+            return None
+        bound = self.ctx.bound(symbol)
+        return "user" if bound == "user" else self.ctx.world.object(bound)
+
+
+def situation_for(ctx, target, destination, spot=None) -> Situation:
+    return Situation(
+        task=ctx.task or "",
+        target=target,
+        destination=destination,
+        estop=ctx.world.estop,
+        payload_kg=min(ctx.rules.safety.payload_kg, ctx.world.arm.gripper.payload_kg),
+        unknown_weight_kg=ctx.rules.safety.unknown_weight_kg,
+        spot=spot,
+    )
 
 
 @register(
@@ -173,8 +221,17 @@ class PlacementClear(Leaf):
         supports = {o.id for o in ctx.world.objects.values() if _supports(o, dest)}
         skip = {obj.id, dest.id, *supports, *ctx.world.given}
         others = [o for o in ctx.world.objects.values() if o.id not in skip]
-        clear_spots, blocker = [], None
+        clear_spots, blocker, spot_hazard = [], None, None
         for spot in [*preferred, *_spots(centre, obj, dest, clearance)]:
+            at_spot = situation_for(ctx, obj, dest, tuple(spot))
+            hazard = first_hazard(ctx.rules.safety.hazards, at_spot, True)
+            if hazard is not None:
+                if preferred and spot is preferred[0]:  # the spot the person asked for: refuse, do not move it
+                    detail = f"{hazard.name}: {explain(hazard, at_spot)}"
+                    ctx.check("hazard", False, detail)
+                    return self.fail(detail)
+                spot_hazard = spot_hazard or hazard
+                continue
             gaps = [(boxes_gap(spot, size, np.array(o.position), np.array(o.size)), o.id) for o in others]
             closest = min(gaps, default=(np.inf, None))
             if closest[0] >= clearance:
@@ -182,6 +239,10 @@ class PlacementClear(Leaf):
             elif blocker is None:
                 blocker = closest  # what is in the way at the preferred (central) spot
         goal = clear_spots[0] if clear_spots else None
+        if goal is None and spot_hazard is not None and blocker is None:
+            detail = f"{spot_hazard.name}: {spot_hazard.reason} (no spot on {dest.id} is clear of it)"
+            ctx.check("hazard", False, detail)
+            return self.fail(detail)
         if goal is None:
             gap, other_id = blocker if blocker is not None else (0.0, "?")
             detail = (

@@ -9,6 +9,7 @@ limits:
   gripper_margin_m: 0.005        # the gripper must open this much wider than the object
   velocity_scale: 0.5            # fraction of the URDF joint velocity limits used in motion
   unknown_weight_kg: 0.5         # assumed weight of an object whose weight perception did not give
+  max_object_size_m: 0.30        # longest side of an object the gripper may take
 
 # guards the `safety` decorator checks before its child starts and on every tick while it runs
 guards: [estop, workspace, payload]
@@ -19,3 +20,63 @@ action_timeouts_s:
   move_to: 8.0
   open_gripper: 2.0
   close_gripper: 2.0
+
+# Hazard rules: checked (by the `hazard_free` node) before a task moves anything; the first that holds
+# refuses the task with its reason. Conditions are data (see bt_vla/hazards.py for every key): the
+# object's classes, categories, colors, attributes, weight; the destination (is_user, near_edge_m);
+# the scene (estop); any / not. A rule with an unknown key is refused when the rules load.
+hazards:
+  - name: estop_engaged
+    scene: {estop: true}
+    reason: the emergency stop is engaged; nothing may move until it is released
+
+  - name: over_payload
+    target: {over_payload: true}
+    reason: "{target} weighs {weight} kg; limit {payload} kg: heavier than the arm may lift"
+
+  - name: metal_in_microwave
+    tasks: [place]
+    target:
+      any:
+        - attributes: {material: [metal, steel, aluminium, aluminum, foil]}
+        - categories: [metal, cutlery]
+    destination: {classes: [microwave]}
+    reason: metal in a microwave can spark and start a fire
+
+  - name: liquid_onto_electronics
+    tasks: [place]
+    target:
+      any:
+        - categories: [liquid, drink]
+        - attributes: {contents: true}
+        - attributes: {open: true}
+    destination: {categories: [electronics]}
+    reason: a liquid or an open container over electronics can spill into them
+
+  - name: sharp_to_person
+    tasks: [bring]
+    target:
+      any:
+        - categories: [sharp]
+        - classes: [knife, scissors, blade, razor]
+      not: {attributes: {sheathed: true}}
+    destination: {is_user: true}
+    reason: "the robot cannot tell a blade from a handle, so it will not hand a sharp object to a person (it could come blade-first); ask it to put it down near you instead"
+
+  - name: sharp_at_edge
+    tasks: [place]
+    target:
+      any:
+        - categories: [sharp]
+        - classes: [knife, scissors, blade, razor]
+    destination: {near_edge_m: 0.10}
+    reason: a sharp object left near the edge of a surface can fall or be grabbed blade-first
+
+  - name: hot_to_person
+    tasks: [bring]
+    target:
+      any:
+        - attributes: {temperature: [hot, boiling]}
+        - attributes: {hot: true}
+    destination: {is_user: true}
+    reason: handing over something hot can burn the person; it will be set down instead if asked
