@@ -240,7 +240,7 @@ class PlacementClear(Leaf):
                 blocker = closest  # what is in the way at the preferred (central) spot
         goal = clear_spots[0] if clear_spots else None
         if goal is None and spot_hazard is not None and blocker is None:
-            detail = f"{spot_hazard.name}: {spot_hazard.reason} (no spot on {dest.id} is clear of it)"
+            detail = f"{spot_hazard.name}: {spot_hazard.reason} (every spot on {dest.id} is too close to its edge)"
             ctx.check("hazard", False, detail)
             return self.fail(detail)
         if goal is None:
