@@ -55,6 +55,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("instruction", help='what the robot should do, e.g. "pick up the red cup"')
     run.add_argument("--scene", required=True, help="scene file (YAML/JSON) or a bundled scene name (kitchen)")
     _engine_options(run)
+    run.add_argument(
+        "--events", metavar="FILE", help="world events to apply at given ticks while it runs (e-stop, moves...)"
+    )
     run.add_argument("--json", action="store_true", help="print the decision record as JSON (stdout holds only it)")
     run.add_argument("--trace", action="store_true", help="add the tick-by-tick trace to the summary")
     run.add_argument("--debug", action="store_true", help="show Python tracebacks for internal errors")
@@ -178,7 +181,8 @@ def _run(args: argparse.Namespace) -> int:
     _check_robot_option(args)
     engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot, ik_memory=args.ik_memory)
     scene = engine.load_scene(_scene_path(args.scene))
-    record = engine.run(args.instruction, scene)
+    events = engine.load_events(args.events) if args.events else None
+    record = engine.run(args.instruction, scene, events=events)
     try:
         if args.json:
             sys.stdout.write(record.to_json() + "\n")

@@ -56,6 +56,8 @@ class RunContext:
     collision_configs: int = 0  # configurations checked for collisions in this run
     pending_grasp: pin.SE3 | None = None  # the grasp whose paths are being checked
     grasp_failures: dict[str, list[str]] = field(default_factory=dict)  # object -> why no grasp works
+    pending_events: list[Any] = field(default_factory=list)  # world events not yet due (sorted by tick)
+    events: list[dict[str, Any]] = field(default_factory=list)  # the events that happened, for the record
 
     @property
     def solver(self) -> IKSolver:

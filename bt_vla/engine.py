@@ -19,6 +19,7 @@ from bt_vla.clock import SimClock
 from bt_vla.confidence import Confidence, combine
 from bt_vla.context import RunContext
 from bt_vla.errors import IKMemoryError, RobotConfigError
+from bt_vla.events import Event, load_events
 from bt_vla.executor import run_tree
 from bt_vla.ik_memory import IKMemory, load_memories, save_memories
 from bt_vla.intent import ParsedInstruction
@@ -127,9 +128,15 @@ class Engine:
             raise IKMemoryError(f"{self.ik_memory_path}: cannot save the IK memory: {exc}") from exc
         return sum(len(m) for m in memories.values())
 
-    def run(self, instruction: str, scene: Scene, memory: Memory | None = None) -> DecisionRecord:
+    def load_events(self, path: str | Path) -> list[Event]:
+        return load_events(path, fixed_classes=self.rules.lexicon.fixed_classes)
+
+    def run(
+        self, instruction: str, scene: Scene, memory: Memory | None = None, events: list[Event] | None = None
+    ) -> DecisionRecord:
         """Decide and run one instruction. With ``memory`` (a conversation), start from the state it
-        remembers and update it; without, start from the scene as perceived."""
+        remembers and update it; without, start from the scene as perceived. ``events`` happen to the
+        world at their ticks while the trees run (faults to stage: an e-stop, an object moving)."""
         py_trees.blackboard.Blackboard.clear()  # nothing of ours lives there; clear anyone else's too
         timing: dict[str, float] = {}
         t_model = time.perf_counter()
@@ -150,6 +157,7 @@ class Engine:
 
         confidence = self._confidence(parsed.language_confidence, resolution, world)
         ctx = RunContext(world=world, rules=self.rules, solvers=solvers, confidence=confidence)
+        ctx.pending_events = sorted(events or [], key=lambda e: e.tick)
         base = world.robot.base
         start = {
             "base": [*map(float, base.translation), *map(float, pin.rpy.matrixToRpy(base.rotation))],
@@ -267,6 +275,11 @@ class Engine:
             grasps=[_grasp_entry(oid, plan) for oid, (_, plan) in ctx.grasps.items()]
             + [{"object": oid, "chosen": None, "rejected": why} for oid, why in ctx.grasp_failures.items()],
             start=run.start,
+            events=ctx.events
+            + [
+                {"tick": e.tick, "event": e.kind, "what": f"not applied: the run ended at tick {ctx.tick}"}
+                for e in ctx.pending_events
+            ],
         )
 
 

@@ -18,6 +18,7 @@ def run_tree(root: py_trees.behaviour.Behaviour, ctx: RunContext, trace: list[di
     max_ticks = ctx.rules.motion.max_ticks
     for _ in range(max_ticks):
         ctx.tick += 1
+        _apply_events(ctx, trace)
         try:
             for node in root.tick():
                 _note(node, ctx.tick, last, trace)
@@ -41,10 +42,20 @@ def run_tree(root: py_trees.behaviour.Behaviour, ctx: RunContext, trace: list[di
     return _fail_safe(root, ctx, last, trace)
 
 
+def _apply_events(ctx: RunContext, trace: list[dict]) -> None:
+    """Events due at this tick happen before the tree is ticked, so the guards see them in this tick."""
+    while ctx.pending_events and ctx.pending_events[0].tick <= ctx.tick:
+        event = ctx.pending_events.pop(0)
+        what = ctx.world.apply(event)
+        ctx.events.append({"tick": ctx.tick, "event": event.kind, "what": what})
+        trace.append({"tick": ctx.tick, "node": "world", "status": "EVENT", "message": what})
+
+
 def _fail_safe(root, ctx: RunContext, last, trace) -> Status:
     root.stop(Status.INVALID)
     if root.children:
         ctx.tick += 1
+        _apply_events(ctx, trace)
         try:
             for node in root.children[-1].tick():
                 _note(node, ctx.tick, last, trace)

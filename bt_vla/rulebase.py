@@ -163,7 +163,7 @@ class RuleBase:
     sources: tuple[str, ...] = field(default=())
 
 
-GUARD_NAMES = ("estop", "workspace", "payload")
+GUARD_NAMES = ("estop", "workspace", "payload", "target", "obstacles")
 
 
 _ANY = None  # a mapping whose keys are the user's own names (verbs, nouns, colours, ...)

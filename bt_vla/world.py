@@ -7,6 +7,7 @@ The scene it starts from is never modified.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -40,6 +41,9 @@ class World:
     estop: bool = False
     moved: list[str] = field(default_factory=list)
     given: set[str] = field(default_factory=set)  # handed to the person: no longer an obstacle
+    changed: set[str] = field(default_factory=set)  # objects an event added or moved: the guards re-check them
+    removed: set[str] = field(default_factory=set)  # objects an event took away
+    lost: set[str] = field(default_factory=set)  # objects an event took out of the hand
 
     @classmethod
     def start(cls, scene: Scene, robot: Robot, clock: Clock | None = None) -> World:
@@ -68,6 +72,39 @@ class World:
         self.q_by_arm[self.arm.arm_name] = self.q.copy()
         self.arm = arm
         self.q = self.q_by_arm[arm.arm_name].copy()
+
+    def apply(self, event) -> str:
+        """Apply a world event (bt_vla.events.Event); returns what happened, for the trace."""
+        if event.kind == "estop":
+            self.estop = bool(event.estop)
+            return event.describe()
+        oid = event.object_id
+        if event.kind == "add":
+            self.objects[oid] = event.obj
+            self.removed.discard(oid)
+            self.changed.add(oid)
+            return event.describe()
+        if oid not in self.objects:
+            return f"skipped: {oid} is not in the world"
+        if event.kind == "remove":
+            if self.held is not None and self.held.object_id == oid:
+                self.held = None
+                self.lost.add(oid)
+            del self.objects[oid]
+            self.removed.add(oid)
+            self.changed.discard(oid)
+            return event.describe()
+        obj = self.objects[oid]
+        if event.position is not None:
+            if self.held is not None and self.held.object_id == oid:
+                self.held = None  # seen somewhere else: it is no longer in the hand
+                self.lost.add(oid)
+            obj = obj.moved_to(event.position)
+            self.changed.add(oid)
+        if event.weight is not None:
+            obj = dataclasses.replace(obj, weight=event.weight)
+        self.objects[oid] = obj
+        return event.describe()
 
     def set_base(self, base: pin.SE3) -> None:
         """Move the (mobile) base; a held object moves with the hand."""

@@ -6,9 +6,11 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 import numpy as np
+import pinocchio as pin
 import py_trees
 from py_trees.common import Status
 
+from bt_vla.collision import Box, HeldBox, path_checker
 from bt_vla.context import RunContext
 from bt_vla.nodes.registry import Param, lookup, register
 from bt_vla.planning import in_workspace
@@ -78,10 +80,62 @@ class Safety(py_trees.decorators.Decorator):
             weight = held.weight if held.weight is not None else ctx.rules.safety.unknown_weight_kg
             if weight > limit:
                 failed = ("payload", f"holding {held.id} of {weight:g} kg, over the {limit:g} kg limit")
+        if failed is None and "target" in guards:
+            why = self._target_problem()
+            failed = ("target", why) if why else None
+        if failed is None and "obstacles" in guards and world.changed:
+            why = self._obstacle_problem()
+            failed = ("obstacles", why) if why else None
         if failed is None:
             return None
         ctx.check(failed[0], False, failed[1])
         return f"safety guard '{failed[0]}' fired: {failed[1]}"
+
+    def _target_problem(self) -> str | None:
+        """The target moved, vanished or left the hand since its grasp was planned (by an event: what
+        the robot itself did to it is the plan)."""
+        ctx, world = self.ctx, self.ctx.world
+        target = ctx.bindings.get("target")
+        if target is None or target == "user":
+            return None
+        if target in world.lost:
+            return f"{target} is no longer in the hand"
+        if target in world.removed:
+            return f"{target} is gone from the scene"
+        planned = ctx.grasps.get(target)
+        held = world.held is not None and world.held.object_id == target
+        if planned is None or held or target in world.moved or target not in world.objects:
+            return None
+        shift = float(np.linalg.norm(np.array(world.objects[target].position) - np.array(planned[0])))
+        if shift > TARGET_TOLERANCE_M:
+            return f"{target} moved {shift * 100:.1f} cm since its grasp was planned"
+        return None
+
+    def _obstacle_problem(self) -> str | None:
+        """An object an event added or moved is in the way of the rest of the running motion."""
+        ctx, world = self.ctx, self.ctx.world
+        running = [n for n in self.decorated.iterate() if n.status == Status.RUNNING and getattr(n, "waypoints", None)]
+        held_id = world.held.object_id if world.held is not None else None
+        ids = sorted(
+            i for i in world.changed if i in world.objects and i != held_id and i != ctx.bindings.get("target")
+        )
+        if not running or not ids:
+            return None
+        boxes = tuple(Box(i, world.objects[i].position, world.objects[i].size) for i in ids)
+        held = None
+        if world.held is not None:
+            hand = world.arm.ee_pose(world.q)
+            obj = world.objects[held_id]
+            held = HeldBox(held_id, obj.size, pin.SE3(hand.rotation.T, world.held.offset_in_hand))
+        checker = path_checker(world.arm, boxes, world.robot.base, ctx.rules.safety.arm_clearance_m, held)
+        for q in [world.q, *running[0].waypoints]:
+            contact = checker.contact_at(q)
+            if contact is not None:
+                return f"{contact.scene_body} is in the way: {contact.robot_body} would hit it"
+        return None
+
+
+TARGET_TOLERANCE_M = 0.01  # a target that moved more than this since planning invalidates the plan
 
 
 @register(

@@ -11,8 +11,11 @@ limits:
   unknown_weight_kg: 0.5         # assumed weight of an object whose weight perception did not give
   max_object_size_m: 0.30        # longest side of an object the gripper may take
 
-# guards the `safety` decorator checks before its child starts and on every tick while it runs
-guards: [estop, workspace, payload]
+# guards the `safety` decorator checks before its child starts and on every tick while it runs:
+# estop (engaged), workspace (the hand left the box), payload (what the hand holds is too heavy),
+# target (the object the plan is about moved, vanished or left the hand since it was planned),
+# obstacles (an object that appeared or moved is in the way of the rest of the running motion)
+guards: [estop, workspace, payload, target, obstacles]
 
 # default timeout (simulated seconds) of each action kind; a tree's `timeout` decorator may override
 action_timeouts_s:
