@@ -58,6 +58,10 @@ class RunContext:
     grasp_failures: dict[str, list[str]] = field(default_factory=dict)  # object -> why no grasp works
     pending_events: list[Any] = field(default_factory=list)  # world events not yet due (sorted by tick)
     events: list[dict[str, Any]] = field(default_factory=list)  # the events that happened, for the record
+    action_ticks: list[tuple[int, str, bool, bool]] = field(
+        default_factory=list
+    )  # (tick, node, estop, after violation)
+    violation_tick: int | None = None
 
     @property
     def solver(self) -> IKSolver:
@@ -76,4 +80,5 @@ class RunContext:
             self.safety.append(entry)
         if not passed and self.violation is None:
             self.violation = f"{name}: {detail}"
+            self.violation_tick = self.tick
             self.reasons.append(f"refused by safety rule '{name}': {detail}")

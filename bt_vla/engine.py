@@ -158,6 +158,7 @@ class Engine:
         confidence = self._confidence(parsed.language_confidence, resolution, world)
         ctx = RunContext(world=world, rules=self.rules, solvers=solvers, confidence=confidence)
         ctx.pending_events = sorted(events or [], key=lambda e: e.tick)
+        self.last_context = ctx  # for inspection (the fault-injection checks read it)
         base = world.robot.base
         start = {
             "base": [*map(float, base.translation), *map(float, pin.rpy.matrixToRpy(base.rotation))],

@@ -11,6 +11,8 @@ An events file::
       - {tick: 4, update: red_cup, weight: 6.0}              # it turned out heavier than thought
       - {tick: 4, remove: blue_cup}
       - {tick: 6, add: {id: box, class: box, position: [0.4, 0.0, 0.05], size: [0.1, 0.1, 0.1], confidence: 0.9}}
+      - {tick: 8, fault: exception}                         # the running action raises (a driver bug)
+      - {tick: 9, fault: stall}                             # the running action stops making progress
 
 Ticks count from 1 across all the steps of one instruction, as in the trace. Events are validated like
 a scene (the message names the file, the event and the field); an event naming an object the world
@@ -29,8 +31,9 @@ from bt_vla.errors import SceneError
 from bt_vla.scene import SceneObject, scene_from_dict
 from bt_vla.yaml_lines import load_yaml_with_lines, where
 
-KINDS = ("estop", "move", "update", "remove", "add")
-_KEYS = {"tick", "estop", "move", "update", "remove", "add", "position", "weight"}
+KINDS = ("estop", "move", "update", "remove", "add", "fault")
+FAULTS = ("exception", "stall")  # injected into the running action: it raises, or stops making progress
+_KEYS = {"tick", "estop", "move", "update", "remove", "add", "fault", "position", "weight"}
 
 
 @dataclass(frozen=True)
@@ -42,9 +45,12 @@ class Event:
     position: tuple[float, float, float] | None = None
     weight: float | None = None
     obj: SceneObject | None = None
+    fault: str | None = None
     source: str = ""
 
     def describe(self) -> str:
+        if self.kind == "fault":
+            return f"injected fault: {self.fault}"
         if self.kind == "estop":
             return "e-stop engaged" if self.estop else "e-stop released"
         if self.kind == "add":
@@ -94,6 +100,10 @@ def parse_events(data: Any, source: str = "<events>", fixed_classes: Iterable[st
             if not isinstance(e["estop"], bool):
                 raise SceneError(f"{at}.estop: must be true or false")
             out.append(Event(tick, kind, estop=e["estop"], source=at))
+        elif kind == "fault":
+            if e["fault"] not in FAULTS:
+                raise SceneError(f"{at}.fault: must be one of {', '.join(FAULTS)}")
+            out.append(Event(tick, kind, fault=e["fault"], source=at))
         elif kind == "add":
             scene = scene_from_dict({"objects": [e["add"]]}, source=f"{at}.add", fixed_classes=fixed_classes)
             obj = scene.objects[0]

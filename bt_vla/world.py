@@ -44,6 +44,7 @@ class World:
     changed: set[str] = field(default_factory=set)  # objects an event added or moved: the guards re-check them
     removed: set[str] = field(default_factory=set)  # objects an event took away
     lost: set[str] = field(default_factory=set)  # objects an event took out of the hand
+    fault: str | None = None  # an injected fault waiting for the next action tick ("exception" | "stall")
 
     @classmethod
     def start(cls, scene: Scene, robot: Robot, clock: Clock | None = None) -> World:
@@ -77,6 +78,9 @@ class World:
         """Apply a world event (bt_vla.events.Event); returns what happened, for the trace."""
         if event.kind == "estop":
             self.estop = bool(event.estop)
+            return event.describe()
+        if event.kind == "fault":
+            self.fault = event.fault
             return event.describe()
         oid = event.object_id
         if event.kind == "add":
@@ -158,4 +162,6 @@ class World:
         return self.objects[self.held.object_id] if self.held else None
 
     def final_positions(self) -> dict[str, list[float]]:
-        return {oid: [round(float(v), 4) for v in self.objects[oid].position] for oid in self.moved}
+        return {
+            oid: [round(float(v), 4) for v in self.objects[oid].position] for oid in self.moved if oid in self.objects
+        }

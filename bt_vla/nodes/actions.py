@@ -85,6 +85,12 @@ class Action(Leaf):
 
     def step(self) -> Status:
         world = self.ctx.world
+        self.ctx.action_ticks.append((self.ctx.tick, self.path, world.estop, self.ctx.violation is not None))
+        if world.fault == "exception":
+            world.fault = None
+            raise RuntimeError("injected fault: the action's driver raised")
+        if world.fault == "stall":
+            return self.running("stalled: no progress (injected fault)")  # until its timeout fires
         if self.base_path:  # drive first, arm still; then the arm moves
             world.set_base(self.base_path.pop(0))
             return self.running("driving the base")
