@@ -249,11 +249,12 @@ def _replay(args: argparse.Namespace) -> int:
     from bt_vla.replay import replay
     from bt_vla.robot import load_robot
     from bt_vla.scene import load_scene
+    from bt_vla.yaml_lines import read_text
 
     try:
-        text = sys.stdin.read() if args.record == "-" else Path(args.record).read_text()
+        text = sys.stdin.read() if args.record == "-" else read_text(Path(args.record))
         record = json.loads(text)
-    except (OSError, json.JSONDecodeError) as exc:
+    except (ValueError, RecursionError, UnicodeDecodeError) as exc:
         raise BtVlaError(f"{args.record}: cannot read a decision record: {exc}") from exc
     if not isinstance(record, dict):
         raise BtVlaError(f"{args.record}: not a decision record (a JSON object)")

@@ -20,6 +20,7 @@ from bt_vla.memory import Memory
 from bt_vla.parser import parse, scene_vocabulary
 from bt_vla.record import DecisionRecord
 from bt_vla.scene import Scene
+from bt_vla.yaml_lines import read_text
 
 
 @dataclass
@@ -45,12 +46,16 @@ class Session:
         if not path.is_file():
             raise BtVlaError(f"{path}: no such history file to resume")
         last: dict[str, Any] | None = None
-        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        try:
+            text = read_text(path)
+        except ValueError as exc:
+            raise BtVlaError(str(exc)) from exc
+        for n, line in enumerate(text.splitlines(), start=1):
             if not line.strip():
                 continue
             try:
                 last = json.loads(line)
-            except json.JSONDecodeError as exc:
+            except (json.JSONDecodeError, RecursionError) as exc:
                 raise BtVlaError(f"{path}:{n}: not a history line: {exc}") from exc
         if last is None:
             return cls(engine, scene, Memory(), history or path)

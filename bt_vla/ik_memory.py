@@ -18,6 +18,7 @@ import numpy as np
 import pinocchio as pin
 
 from bt_vla.errors import IKMemoryError
+from bt_vla.yaml_lines import read_text
 
 SCHEMA = "bt_vla.ik_memory/1"
 
@@ -143,8 +144,8 @@ def load_memories(path: str | Path, memories: dict[str, IKMemory]) -> None:
     if not path.exists():
         return
     try:
-        data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
+        data = json.loads(read_text(path))
+    except (ValueError, RecursionError) as exc:
         raise IKMemoryError(f"{path}: cannot read the IK memory: {exc}") from exc
     arms = data.get("arms") if isinstance(data, dict) else None
     if not isinstance(arms, list):

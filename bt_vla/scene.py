@@ -13,9 +13,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from bt_vla.errors import SceneError
+from bt_vla.yaml_lines import parse_yaml, read_text
 
 Vec3 = tuple[float, float, float]
 
@@ -118,14 +117,23 @@ def load_scene(path: str | Path, fixed_classes: Iterable[str] = ()) -> Scene:
     if not path.is_file():
         raise SceneError(f"{path}: scene file not found")
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SceneError(f"{path}: cannot read scene file: {exc}") from exc
-    try:
-        data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
-    except (json.JSONDecodeError, yaml.YAMLError) as exc:
-        raise SceneError(f"{path}: not valid {'JSON' if path.suffix.lower() == '.json' else 'YAML'}: {exc}") from exc
+        text = read_text(path)
+        data = _json(text, path) if path.suffix.lower() == ".json" else parse_yaml(text, str(path))
+    except ValueError as exc:
+        raise SceneError(str(exc)) from exc
     return scene_from_dict(data, source=str(path), fixed_classes=fixed_classes)
+
+
+def _json(text: str, path: Path) -> Any:
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}:{exc.lineno}: not valid JSON: {exc.msg}") from exc
+    except RecursionError as exc:
+        raise ValueError(f"{path}: nested too deeply to read") from exc
+
+
+MAX_OBJECTS = 5000  # a scene with more objects than this is refused (perception sends dozens)
 
 
 def scene_from_dict(data: Any, source: str = "<scene>", fixed_classes: Iterable[str] = ()) -> Scene:
@@ -139,6 +147,8 @@ def scene_from_dict(data: Any, source: str = "<scene>", fixed_classes: Iterable[
         raw = data["detected_objects"]
         if not isinstance(raw, Mapping) or not raw:
             v.fail("detected_objects", "must be a non-empty mapping of id -> object")
+        if len(raw) > MAX_OBJECTS:
+            v.fail("detected_objects", f"{len(raw):,} objects; a scene may hold at most {MAX_OBJECTS:,}")
         objects = []
         for oid, o in raw.items():
             if not isinstance(o, Mapping):
@@ -152,6 +162,8 @@ def scene_from_dict(data: Any, source: str = "<scene>", fixed_classes: Iterable[
         raw = data.get("objects")
         if not isinstance(raw, list) or not raw:
             v.fail("objects", "must be a non-empty list of objects")
+        if len(raw) > MAX_OBJECTS:
+            v.fail("objects", f"{len(raw):,} objects; a scene may hold at most {MAX_OBJECTS:,}")
         objects = [_object(v, o, f"objects[{i}]", fixed_set) for i, o in enumerate(raw)]
         environment = {}
     seen: dict[str, str] = {}

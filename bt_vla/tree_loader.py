@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,7 @@ from bt_vla.yaml_lines import LineDict, LineList, load_yaml_with_lines
 _TREE_KEYS = ("name", "doc", "params", "root")
 _STRUCTURE_KEYS = {"composite": "children", "decorator": "child"}
 _SUBTREE = "subtree"
+_TREE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_-]*")
 _LABEL_PARAMS = ("pose", "for", "as", "tree", "guards", "seconds")
 
 
@@ -168,6 +170,13 @@ class _Checker:
         tree = args.get("tree")
         if not isinstance(tree, str) or not tree:
             self.err(line, "subtree needs 'tree': the name of another tree file")
+            return None
+        if not _TREE_NAME.fullmatch(tree):
+            # a name, never a path: a tree cannot include files from outside its tree folder
+            self.err(
+                args.line_of("tree"),
+                f"subtree tree {tree!r} must be a tree name (letters, digits, _ and -), not a path",
+            )
             return None
         for key in args:
             if key not in ("tree", "params", "name"):

@@ -59,17 +59,68 @@ _LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _con
 _LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
 
 
-def load_yaml_with_lines(path: Path) -> Any:
-    """Parse one YAML file; a syntax error becomes ``ValueError('file:line: ...')``."""
-    text = path.read_text(encoding="utf-8")
+MAX_FILE_BYTES = 16 * 1024 * 1024  # larger input files are refused before they are read
+MAX_NODES = 1_000_000  # a document that expands (through anchors and aliases) beyond this is refused
+
+
+def read_text(path: Path) -> str:
+    """A UTF-8 text file of bounded size; anything else is ``ValueError('file: why')``."""
     try:
-        data = yaml.load(text, Loader=_LineLoader)
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise ValueError(f"{path}: {size:,} bytes; input files may be at most {MAX_FILE_BYTES:,}")
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason})") from exc
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read: {exc.strerror or exc}") from exc
+
+
+def parse_yaml(text: str, source: str, loader: type[yaml.SafeLoader] = yaml.SafeLoader) -> Any:
+    """Safe YAML with bounded work: the composed document is measured as it would expand (aliases
+    counted every time they are used) and refused past ``MAX_NODES``, before anything is built; deep
+    nesting is refused too. Errors are ``ValueError('source:line: ...')``."""
+    parser = loader(text)
+    try:
+        node = parser.get_single_node()
+        if node is None:
+            return None
+        size = _expanded_size(node, {})
+        if size > MAX_NODES:
+            raise ValueError(
+                f"{source}: the document expands to over {MAX_NODES:,} values through anchors and aliases; refused"
+            )
+        return parser.construct_document(node)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else 0
-        raise ValueError(f"{path}:{line}: invalid YAML: {exc.problem or exc}") from exc
+        raise ValueError(f"{source}:{line}: invalid YAML: {exc.problem or exc}") from exc
     except yaml.YAMLError as exc:
-        raise ValueError(f"{path}: invalid YAML: {exc}") from exc
+        raise ValueError(f"{source}: invalid YAML: {exc}") from exc
+    except RecursionError as exc:
+        raise ValueError(f"{source}: nested too deeply to read") from exc
+    finally:
+        parser.dispose()
+
+
+def _expanded_size(node: yaml.Node, memo: dict[int, int]) -> int:
+    key = id(node)
+    if key in memo:
+        return memo[key]
+    memo[key] = 1  # a node that refers to itself (a recursive alias) counts once
+    if isinstance(node, yaml.SequenceNode):
+        total = 1 + sum(_expanded_size(child, memo) for child in node.value)
+    elif isinstance(node, yaml.MappingNode):
+        total = 1 + sum(_expanded_size(k, memo) + _expanded_size(v, memo) for k, v in node.value)
+    else:
+        total = 1
+    memo[key] = total
+    return total
+
+
+def load_yaml_with_lines(path: Path) -> Any:
+    """Parse one YAML file; a syntax error becomes ``ValueError('file:line: ...')``."""
+    data = parse_yaml(read_text(path), str(path), _LineLoader)
     _stamp(data, str(path))
     return data
 
