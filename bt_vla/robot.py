@@ -24,7 +24,7 @@ import pinocchio as pin
 
 from bt_vla.errors import RobotConfigError
 from bt_vla.resources import example_robot_data_dir, resolve_named, robots_dir
-from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, where
+from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, reading, where
 
 _ARM_KEYS = {"name", "joints", "end_effector", "tool_frame", "gripper", "shoulder", "reach_m"}
 _CONFIG_KEYS = {"name", "doc", "model", "home", "lock_joints", "base", "arms", "mobile_base"} | (_ARM_KEYS - {"name"})
@@ -315,6 +315,11 @@ def load_robot_config(name_or_path: str | Path) -> RobotConfig:
     if not path.is_file():
         known = ", ".join(sorted(p.stem for p in robots_dir().glob("*.yaml")))
         raise RobotConfigError(f"robot {str(name_or_path)!r} not found (bundled robots: {known}; or give a path)")
+    with reading(str(path)):
+        return _load_config(path)
+
+
+def _load_config(path: Path) -> RobotConfig:
     try:
         d = load_yaml_with_lines(path)
     except ValueError as exc:

@@ -14,7 +14,7 @@ from typing import Any
 from bt_vla.errors import RulesError
 from bt_vla.hazards import Hazard, parse_hazards
 from bt_vla.resources import rules_dir
-from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, where
+from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, reading, where
 
 RULE_FILES = ("lexicon", "tasks", "thresholds", "safety", "motion")
 
@@ -291,11 +291,18 @@ def load_rules(override_dir: str | Path | None = None) -> RuleBase:
             if path.stem not in RULE_FILES:
                 raise RulesError(f"{path}: not a rule file; expected one of {_file_list()}")
             override = _read(path)
-            _check_keys(override, _SCHEMA[path.stem], "")
+            with reading(str(path)):
+                _check_keys(override, _SCHEMA[path.stem], "")
             raw[path.stem] = _merge(raw[path.stem], override)
             sources.append(str(path))
         if not found:
             raise RulesError(f"{directory}: holds no rule files; expected some of {_file_list()}")
+    overrides = sources[len(RULE_FILES) :]
+    with reading(", ".join(overrides) if overrides else str(rules_dir())):
+        return _rule_base(raw, sources)
+
+
+def _rule_base(raw: dict[str, Any], sources: list[str]) -> RuleBase:
     return RuleBase(
         lexicon=_lexicon(raw["lexicon"]),
         tasks=_tasks(raw["tasks"]),

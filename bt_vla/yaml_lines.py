@@ -6,6 +6,9 @@ Mappings come back as ``LineDict`` (with ``.line`` and ``.key_lines``) and seque
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +33,12 @@ class LineList(list):
         return self.item_lines[index] if 0 <= index < len(self.item_lines) else self.line
 
 
-class _LineLoader(yaml.SafeLoader):
+# libyaml's parser when PyYAML has it (it does in the wheels): far faster, and it refuses pathological
+# nesting itself; the pure-Python one is the fallback
+_BaseLoader: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _LineLoader(_BaseLoader):  # type: ignore[misc, valid-type]
     pass
 
 
@@ -76,11 +84,11 @@ def read_text(path: Path) -> str:
         raise ValueError(f"{path}: cannot read: {exc.strerror or exc}") from exc
 
 
-def parse_yaml(text: str, source: str, loader: type[yaml.SafeLoader] = yaml.SafeLoader) -> Any:
+def parse_yaml(text: str, source: str, loader: type | None = None) -> Any:
     """Safe YAML with bounded work: the composed document is measured as it would expand (aliases
     counted every time they are used) and refused past ``MAX_NODES``, before anything is built; deep
     nesting is refused too. Errors are ``ValueError('source:line: ...')``."""
-    parser = loader(text)
+    parser = (loader or _BaseLoader)(text)
     try:
         node = parser.get_single_node()
         if node is None:
@@ -125,13 +133,27 @@ def load_yaml_with_lines(path: Path) -> Any:
     return data
 
 
+_FALLBACK: contextvars.ContextVar[str] = contextvars.ContextVar("yaml_source", default="<rules>")
+
+
+@contextlib.contextmanager
+def reading(source: str) -> Iterator[None]:
+    """While validating data read from ``source``, a value without a line of its own (a scalar, or
+    ``null`` where a mapping belongs) is reported against ``source``."""
+    token = _FALLBACK.set(source)
+    try:
+        yield
+    finally:
+        _FALLBACK.reset(token)
+
+
 def where(node: Any, key: Any = None) -> str:
     """``file:line`` of a mapping key or sequence item (or of the node itself)."""
     if isinstance(node, LineDict):
         return f"{node.source}:{node.line_of(key) if key is not None else node.line}"
     if isinstance(node, LineList):
         return f"{node.source}:{node.line_of(key) if isinstance(key, int) else node.line}"
-    return "<rules>"
+    return _FALLBACK.get()
 
 
 def _stamp(node: Any, source: str) -> None:

@@ -112,7 +112,7 @@ def test_missing_and_malformed_files(tmp_path):
         load_scene(tmp_path / "nope.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("objects: [unclosed")
-    with pytest.raises(SceneError, match=r"bad\.yaml:1: invalid YAML"):
+    with pytest.raises(SceneError, match=r"bad\.yaml:\d+: invalid YAML"):
         load_scene(bad)
 
 
