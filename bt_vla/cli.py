@@ -233,7 +233,14 @@ def _chat(args: argparse.Namespace) -> int:
             break
         if not line.strip():
             continue
-        turn = session.say(line)
+        try:
+            turn = session.say(line)
+        except BtVlaError as exc:  # one unusable line is answered, and the conversation goes on
+            print(
+                json.dumps({"said": line.strip()[:200], "error": str(exc)}) if args.json else f"robot> {exc}",
+                flush=True,
+            )
+            continue
         if args.json:
             entry = {"said": turn.said, "reply": turn.reply}
             if turn.record is not None:

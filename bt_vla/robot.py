@@ -378,6 +378,13 @@ def _arm(node: Any, default_name: str | None) -> ArmConfig:
     if default_name is None:
         _known_keys(node, _ARM_KEYS, "arms: ")
     gripper = _need(node, "gripper")
+    if not isinstance(gripper, dict):
+        raise RobotConfigError(
+            f"{where(node, 'gripper')}: gripper: must be a mapping with max_opening_m and payload_kg"
+        )
+    finger_joints = gripper.get("joints", []) or []
+    if not isinstance(finger_joints, list) or not all(isinstance(j, str) for j in finger_joints):
+        raise RobotConfigError(f"{where(gripper, 'joints')}: gripper: joints: must be a list of joint names")
     joints = node.get("joints", []) or []
     if not isinstance(joints, list) or not all(isinstance(j, str) for j in joints):
         raise RobotConfigError(f"{where(node, 'joints')}: joints: must be a list of joint names")
@@ -386,7 +393,7 @@ def _arm(node: Any, default_name: str | None) -> ArmConfig:
         end_effector=str(_need(node, "end_effector")),
         joints=tuple(joints),
         gripper=GripperConfig(
-            joints=tuple(gripper.get("joints", []) or []),
+            joints=tuple(finger_joints),
             max_opening_m=_positive(gripper, "max_opening_m"),
             payload_kg=_positive(gripper, "payload_kg"),
         ),
