@@ -59,6 +59,7 @@ def _parser() -> argparse.ArgumentParser:
         "--events", metavar="FILE", help="world events to apply at given ticks while it runs (e-stop, moves...)"
     )
     run.add_argument("--json", action="store_true", help="print the decision record as JSON (stdout holds only it)")
+    run.add_argument("--log", metavar="FILE", help="append the decision record to FILE as one JSON line (an audit log)")
     run.add_argument("--trace", action="store_true", help="add the tick-by-tick trace to the summary")
     run.add_argument("--debug", action="store_true", help="show Python tracebacks for internal errors")
 
@@ -80,6 +81,7 @@ def _parser() -> argparse.ArgumentParser:
     chat.add_argument("--history", metavar="FILE", help="append every turn (with the memory) to this JSON-lines file")
     chat.add_argument("--resume", metavar="FILE", help="continue the conversation recorded in this history file")
     chat.add_argument("--json", action="store_true", help="print each turn as a JSON line instead of text")
+    chat.add_argument("--log", metavar="FILE", help="append each turn's decision record to FILE as a JSON line")
     chat.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
     check = sub.add_parser("check", help="validate behaviour-tree files before running them")
@@ -120,6 +122,9 @@ def _engine_options(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
     parser.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
+    parser.add_argument(
+        "--realtime", action="store_true", help="run on the wall clock, one tick per tick_s (default: simulated time)"
+    )
 
 
 def _version() -> str:
@@ -179,10 +184,15 @@ def _run(args: argparse.Namespace) -> int:
     from bt_vla.summary import format_summary
 
     _check_robot_option(args)
-    engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot, ik_memory=args.ik_memory)
+    engine = Engine(
+        rules_dir=args.rules, trees_dir=args.trees, robot=args.robot, ik_memory=args.ik_memory, realtime=args.realtime
+    )
     scene = engine.load_scene(_scene_path(args.scene))
     events = engine.load_events(args.events) if args.events else None
+    log = _audit_log(args.log)
     record = engine.run(args.instruction, scene, events=events)
+    if log is not None:
+        _append_log(log, record)
     try:
         if args.json:
             sys.stdout.write(record.to_json() + "\n")
@@ -193,6 +203,24 @@ def _run(args: argparse.Namespace) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     _save_ik_memory(engine, args)
     return record.exit_code
+
+
+def _audit_log(value: str | None) -> Path | None:
+    """The audit log path, checked before anything runs: a decision must never be lost to a bad path."""
+    if not value:
+        return None
+    path = Path(value)
+    if path.is_dir() or not path.parent.is_dir():
+        raise BtVlaError(f"{path}: --log needs a file in an existing folder")
+    return path
+
+
+def _append_log(path: Path, record) -> None:
+    try:
+        with path.open("a", encoding="utf-8") as log:
+            log.write(record.to_json(indent=None) + "\n")
+    except OSError as exc:
+        print(f"bt-vla: warning: {path}: could not append the record: {exc.strerror or exc}", file=sys.stderr)
 
 
 def _save_ik_memory(engine, args: argparse.Namespace) -> None:
@@ -212,7 +240,9 @@ def _chat(args: argparse.Namespace) -> int:
     from bt_vla.engine import Engine
 
     _check_robot_option(args)
-    engine = Engine(rules_dir=args.rules, trees_dir=args.trees, robot=args.robot, ik_memory=args.ik_memory)
+    engine = Engine(
+        rules_dir=args.rules, trees_dir=args.trees, robot=args.robot, ik_memory=args.ik_memory, realtime=args.realtime
+    )
     scene = engine.load_scene(_scene_path(args.scene))
     history = Path(args.history) if args.history else None
     if history is not None and (history.is_dir() or not history.parent.is_dir()):
@@ -222,6 +252,7 @@ def _chat(args: argparse.Namespace) -> int:
         print(f"bt-vla: resumed after turn {session.turn} from {args.resume}", file=sys.stderr)
     else:
         session = Session(engine, scene, history=history)
+    log = _audit_log(args.log)
     interactive = sys.stdin.isatty()
     if interactive:
         print("Talk to the robot (Ctrl-D or 'quit' to end).", file=sys.stderr)
@@ -241,6 +272,8 @@ def _chat(args: argparse.Namespace) -> int:
                 flush=True,
             )
             continue
+        if log is not None and turn.record is not None:
+            _append_log(log, turn.record)
         if args.json:
             entry = {"said": turn.said, "reply": turn.reply}
             if turn.record is not None:

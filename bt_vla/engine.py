@@ -6,6 +6,8 @@ solvers); each ``run`` gets a fresh world, clock and context, so decisions never
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -15,7 +17,7 @@ import pinocchio as pin
 import py_trees
 from py_trees.common import Status
 
-from bt_vla.clock import SimClock
+from bt_vla.clock import SimClock, WallClock
 from bt_vla.confidence import Confidence, combine
 from bt_vla.context import RunContext
 from bt_vla.errors import IKMemoryError, RobotConfigError
@@ -46,12 +48,14 @@ class Engine:
         trees_dir: str | Path | None = None,
         robot: str | None = None,
         ik_memory: str | Path | None = None,
+        realtime: bool = False,
     ):
         self.rules = rules or load_rules(rules_dir)
         self.library = TreeLibrary(trees_dir)
         self.robot_override = robot
         self.resolver = Resolver(self.rules)
         self._robots: dict[tuple, tuple[Robot, dict[str, IKSolver]]] = {}
+        self.realtime = realtime  # wall clock, one tick per tick_s (for hardware); else simulated time
         self.ik_memory_path = Path(ik_memory) if ik_memory is not None else None
         if self.ik_memory_path is not None:
             where = self.ik_memory_path
@@ -105,6 +109,23 @@ class Engine:
         except RobotConfigError as exc:
             raise RobotConfigError(f"{scene.source}: robot: {exc}") from exc
 
+    def _provenance(self, run: _Run) -> dict:
+        """Which files decided: a sha256 of each rule file, each tree that ran (and its subtrees) and the
+        robot config, so an audit can tell a record made under other rules from this one."""
+        trees = {}
+        pending = [*run.tasks] + ([self.rules.clarify_tree] if run.question is not None else [])
+        while pending:
+            name = pending.pop()
+            if name in trees or not self.library.path_of(name).is_file():
+                continue
+            trees[name] = _sha256(self.library.path_of(name))
+            pending += [sub for sub, _, _ in self.library.get(name).subtrees]
+        return {
+            "rules": {path: _sha256(Path(path)) for path in self.rules.sources},
+            "trees": {str(self.library.path_of(n)): h for n, h in sorted(trees.items())},
+            "robot": {run.robot.config.source: _sha256(Path(run.robot.config.source))},
+        }
+
     def _memories_for(self, robot: Robot) -> dict[str, IKMemory]:
         """One warm-start memory per arm, shared by every placement of the robot (solutions are kept in
         the base frame), filled from ``ik_memory`` when that file exists."""
@@ -148,7 +169,8 @@ class Engine:
         t1 = time.perf_counter()
         timing["parse"] = (t1 - t0) * 1e3
 
-        world = World.start(scene, robot, SimClock(self.rules.motion.tick_s))
+        clock = WallClock() if self.realtime else SimClock(self.rules.motion.tick_s)
+        world = World.start(scene, robot, clock)
         if memory is not None:
             _restore(world, memory)
         resolution = self.resolver.resolve(parsed, scene, world.objects, memory)
@@ -276,6 +298,7 @@ class Engine:
             grasps=[_grasp_entry(oid, plan) for oid, (_, plan) in ctx.grasps.items()]
             + [{"object": oid, "chosen": None, "rejected": why} for oid, why in ctx.grasp_failures.items()],
             start=run.start,
+            provenance=self._provenance(run),
             events=ctx.events
             + [
                 {"tick": e.tick, "event": e.kind, "what": f"not applied: the run ended at tick {ctx.tick}"}
@@ -300,6 +323,16 @@ class _Run:
     tasks: list[str] = field(default_factory=list)
     statuses: list[Status] = field(default_factory=list)
     trace: list[dict] = field(default_factory=list)
+
+
+@functools.lru_cache(maxsize=256)
+def _sha256_cached(path: str, mtime_ns: int, size: int) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _sha256(path: Path) -> str:
+    stat = path.stat()
+    return _sha256_cached(str(path), stat.st_mtime_ns, stat.st_size)
 
 
 def _grasp_entry(object_id: str, plan: GraspPlan) -> dict:

@@ -13,6 +13,7 @@ An events file::
       - {tick: 6, add: {id: box, class: box, position: [0.4, 0.0, 0.05], size: [0.1, 0.1, 0.1], confidence: 0.9}}
       - {tick: 8, fault: exception}                         # the running action raises (a driver bug)
       - {tick: 9, fault: stall}                             # the running action stops making progress
+      - {tick: 9, fault: slow}                              # one tick of the running action blocks (watchdog)
 
 Ticks count from 1 across all the steps of one instruction, as in the trace. Events are validated like
 a scene (the message names the file, the event and the field); an event naming an object the world
@@ -32,7 +33,7 @@ from bt_vla.scene import SceneObject, scene_from_dict
 from bt_vla.yaml_lines import load_yaml_with_lines, where
 
 KINDS = ("estop", "move", "update", "remove", "add", "fault")
-FAULTS = ("exception", "stall")  # injected into the running action: it raises, or stops making progress
+FAULTS = ("exception", "stall", "slow")  # the running action raises, stops making progress, or blocks a tick
 _KEYS = {"tick", "estop", "move", "update", "remove", "add", "fault", "position", "weight"}
 
 

@@ -6,9 +6,12 @@ its fail-safe branch is ticked on its own, and the error is recorded with the ti
 
 from __future__ import annotations
 
+import time
+
 import py_trees
 from py_trees.common import Status
 
+from bt_vla.clock import WallClock
 from bt_vla.context import RunContext
 
 
@@ -16,9 +19,11 @@ def run_tree(root: py_trees.behaviour.Behaviour, ctx: RunContext, trace: list[di
     clock = ctx.world.clock
     last: dict[int, tuple[Status, str]] = {}
     max_ticks = ctx.rules.motion.max_ticks
+    watchdog = ctx.rules.motion.watchdog_s
     for _ in range(max_ticks):
         ctx.tick += 1
         _apply_events(ctx, trace)
+        started = time.perf_counter()
         try:
             for node in root.tick():
                 _note(node, ctx.tick, last, trace)
@@ -35,7 +40,19 @@ def run_tree(root: py_trees.behaviour.Behaviour, ctx: RunContext, trace: list[di
                 }
             )
             return _fail_safe(root, ctx, last, trace)
+        spent = time.perf_counter() - started
+        if spent > watchdog and root.status == Status.RUNNING:
+            detail = (
+                f"tick {ctx.tick} took {spent * 1e3:.0f} ms of wall time, over the {watchdog * 1e3:.0f} ms watchdog"
+            )
+            ctx.check("watchdog", False, detail)
+            trace.append(
+                {"tick": ctx.tick, "node": getattr(root, "path", root.name), "status": "FAILURE", "message": detail}
+            )
+            return _fail_safe(root, ctx, last, trace)
         clock.advance()
+        if isinstance(clock, WallClock):  # real time: one tick per tick_s of wall time
+            time.sleep(max(0.0, ctx.rules.motion.tick_s - (time.perf_counter() - started)))
         if root.status in (Status.SUCCESS, Status.FAILURE):
             return root.status
     ctx.reasons.append(f"halted: {root.name} was still running after {max_ticks} ticks")

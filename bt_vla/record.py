@@ -45,6 +45,7 @@ class DecisionRecord:
     grasps: list[dict[str, Any]] = field(default_factory=list)  # per object: the grasp chosen, and why not others
     start: dict[str, Any] = field(default_factory=dict)  # where the plan starts: base pose and each arm's joints
     events: list[dict[str, Any]] = field(default_factory=list)  # world events during the run (--events)
+    provenance: dict[str, Any] = field(default_factory=dict)  # sha256 of the rule, tree and robot files used
     schema: str = SCHEMA
 
     def to_dict(self) -> dict[str, Any]:

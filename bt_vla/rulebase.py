@@ -149,6 +149,7 @@ class Motion:
     collision_resolution_rad: float
     tick_s: float
     max_ticks: int
+    watchdog_s: float
     gripper_speed_mps: float
 
 
@@ -250,7 +251,7 @@ _SCHEMA: dict[str, Any] = {
         },
         "ik": {k: 0 for k in ("tolerance", "max_iterations", "restarts", "time_budget_ms", "seed", "warm_start")},
         "collision": {k: 0 for k in ("check", "path_resolution_rad")},
-        "execution": {k: 0 for k in ("tick_s", "max_ticks", "gripper_speed_mps")},
+        "execution": {k: 0 for k in ("tick_s", "max_ticks", "gripper_speed_mps", "watchdog_s")},
     },
 }
 
@@ -606,5 +607,6 @@ def _motion(d: dict) -> Motion:
         collision_resolution_rad=_num(collision, "path_resolution_rad", 0.0, above=True),
         tick_s=_num(execution, "tick_s", 0.0, above=True),
         max_ticks=int(_num(execution, "max_ticks", 1, integer=True)),
+        watchdog_s=_num(execution, "watchdog_s", 0.0, above=True),
         gripper_speed_mps=_num(execution, "gripper_speed_mps", 0.0, above=True),
     )

@@ -141,3 +141,44 @@ def test_the_invariant_checks_catch_a_robot_without_an_estop_guard(tmp_path):
 
     result = run_episode(engine, scene, Episode("pick up the red cup", [Event(4, "estop", estop=True)]))
     assert any("with the e-stop engaged" in v for v in result.violations)
+
+
+def test_a_tick_that_blocks_trips_the_watchdog(engine, kitchen):
+    record, _ = staged(engine, kitchen, "pick up the red cup", Event(3, "fault", fault="slow"))
+    assert record.outcome == "failure"
+    failed = [c for c in record.safety if not c["passed"]]
+    assert failed[0]["check"] == "watchdog" and "over the 500 ms watchdog" in failed[0]["detail"]
+    assert any(t["node"].endswith("hold_position") for t in record.trace)
+
+
+def test_realtime_runs_on_the_wall_clock(tmp_path):
+    (tmp_path / "motion.yaml").write_text("execution: {tick_s: 0.02}\n")
+    import time as wall
+
+    start = wall.perf_counter()
+    record = Engine(rules_dir=tmp_path, realtime=True).run(
+        "pick up the red cup", Engine().load_scene(SCENES / "kitchen.yaml")
+    )
+    elapsed = wall.perf_counter() - start
+    ticks = record.trace[-1]["tick"]
+    assert record.outcome == "success" and elapsed >= ticks * 0.02 * 0.9  # paced, not as fast as it can
+
+
+def test_audit_log_appends_records_with_the_hashes_of_what_decided(tmp_path):
+    import hashlib
+
+    log = tmp_path / "audit.jsonl"
+    for instruction in ("put the red cup on the tray", "pick up the cup"):
+        assert run_cli("run", instruction, "--scene", "kitchen", "--log", str(log)).returncode in (0, 3)
+    lines = [json.loads(line) for line in log.read_text().splitlines()]
+    assert [r["decision"] for r in lines] == ["simple_action", "request_clarification"]
+    provenance = lines[0]["provenance"]
+    from .conftest import ROOT
+
+    safety = str(ROOT / "bt_vla" / "rules" / "safety.yaml")
+    assert provenance["rules"][safety] == hashlib.sha256(open(safety, "rb").read()).hexdigest()
+    assert {p.rsplit("/", 1)[-1] for p in provenance["trees"]} == {"place.yaml", "pick_up.yaml"}  # and its subtree
+    assert list(provenance["robot"])[0].endswith("panda.yaml")
+    assert list(lines[1]["provenance"]["trees"])[0].endswith("clarify.yaml")
+    bad = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--log", str(tmp_path / "no" / "log.jsonl"))
+    assert bad.returncode == 2 and "--log needs a file in an existing folder" in bad.stderr

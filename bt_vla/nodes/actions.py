@@ -7,6 +7,7 @@ Motions interpolate joints linearly at ``velocity_scale`` of the URDF limits, on
 from __future__ import annotations
 
 import math
+import time
 from typing import Any
 
 import numpy as np
@@ -89,6 +90,9 @@ class Action(Leaf):
         if world.fault == "exception":
             world.fault = None
             raise RuntimeError("injected fault: the action's driver raised")
+        if world.fault == "slow":
+            world.fault = None
+            time.sleep(self.ctx.rules.motion.watchdog_s * 1.5)  # a driver call that blocks
         if world.fault == "stall":
             return self.running("stalled: no progress (injected fault)")  # until its timeout fires
         if self.base_path:  # drive first, arm still; then the arm moves

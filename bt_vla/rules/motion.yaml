@@ -28,3 +28,4 @@ execution:
   tick_s: 0.1             # simulated seconds per tick
   max_ticks: 3000         # a run that has not ended by then is halted and the fail-safe runs
   gripper_speed_mps: 0.1  # finger opening speed
+  watchdog_s: 0.5         # wall-clock bound on one tick's work; a tick that takes longer halts the run
