@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import random
+from pathlib import Path
 
 import pytest
 
@@ -176,9 +177,9 @@ def test_audit_log_appends_records_with_the_hashes_of_what_decided(tmp_path):
     from .conftest import ROOT
 
     safety = str(ROOT / "bt_vla" / "rules" / "safety.yaml")
-    assert provenance["rules"][safety] == hashlib.sha256(open(safety, "rb").read()).hexdigest()
+    assert provenance["rules"][safety] == hashlib.sha256(Path(safety).read_bytes()).hexdigest()
     assert {p.rsplit("/", 1)[-1] for p in provenance["trees"]} == {"place.yaml", "pick_up.yaml"}  # and its subtree
-    assert list(provenance["robot"])[0].endswith("panda.yaml")
-    assert list(lines[1]["provenance"]["trees"])[0].endswith("clarify.yaml")
+    assert next(iter(provenance["robot"])).endswith("panda.yaml")
+    assert next(iter(lines[1]["provenance"]["trees"])).endswith("clarify.yaml")
     bad = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--log", str(tmp_path / "no" / "log.jsonl"))
     assert bad.returncode == 2 and "--log needs a file in an existing folder" in bad.stderr
