@@ -207,11 +207,18 @@ def _run(args: argparse.Namespace) -> int:
 
 def _audit_log(value: str | None) -> Path | None:
     """The audit log path, checked before anything runs: a decision must never be lost to a bad path."""
-    if not value:
+    if value is None:
         return None
     path = Path(value)
-    if path.is_dir() or not path.parent.is_dir():
-        raise BtVlaError(f"{path}: --log needs a file in an existing folder")
+    if not value.strip() or path.is_dir() or not path.parent.is_dir():
+        raise BtVlaError(f"{value}: --log needs a file in an existing folder")
+    if path.exists() and not path.is_file():
+        raise BtVlaError(f"{path}: --log needs a regular file (not a device or pipe)")
+    try:
+        with path.open("a", encoding="utf-8"):
+            pass
+    except OSError as exc:
+        raise BtVlaError(f"{path}: --log: cannot append to it: {exc.strerror or exc}") from exc
     return path
 
 

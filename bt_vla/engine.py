@@ -38,6 +38,7 @@ from bt_vla.tree_loader import TreeLibrary
 from bt_vla.world import Held, World
 
 DEFAULT_ROBOT = "panda"
+RUNTIME_CHECKS = ("estop", "workspace", "payload", "target", "obstacles", "watchdog")  # guards, not plan checks
 
 
 class Engine:
@@ -84,6 +85,8 @@ class Engine:
             try:
                 robot = load_robot(name, base)
             except RobotConfigError as exc:
+                if self.robot_override:
+                    raise
                 raise RobotConfigError(f"{scene.source}: robot: {exc}") from exc
             m = self.rules.motion
             memories = self._memories_for(robot) if m.ik_warm_start != "off" else {}
@@ -252,7 +255,11 @@ class Engine:
             if ctx.violation:
                 decision = "safety_error"
                 moved = any(p["action"] != "hold_position" for p in plan)
-                if len(statuses) > 1:
+                # a check that refused a later step before it moved means the whole instruction is refused
+                # (it was all simulated first); a guard that fired mid-motion, or a fault staged by an
+                # event, stopped a run that really moved, and the record says so
+                runtime = ctx.violation.split(":")[0] in RUNTIME_CHECKS or bool(ctx.events)
+                if len(statuses) > 1 and not runtime:
                     # every step is simulated before anything is sent to the robot: a later step's
                     # violation refuses the whole instruction, so the earlier steps never run either
                     ctx.reasons.append(

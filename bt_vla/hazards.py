@@ -27,6 +27,7 @@ by plain substitution (no format mini-language, so nothing else can be reached f
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from typing import Any
@@ -47,7 +48,7 @@ OBJECT_KEYS = {
     "any",
     "not",
 }
-RULE_KEYS = {"name", "tasks", "target", "destination", "scene", "reason"}
+RULE_KEYS = {"name", "tasks", "target", "destination", "scene", "reason", "disabled"}
 SCENE_KEYS = {"estop"}
 TASKS = ("pick_up", "place", "bring")
 
@@ -138,11 +139,11 @@ def _object(cond: dict[str, Any], obj: SceneObject | str, s: Situation, is_desti
         return True
     assert isinstance(obj, SceneObject)
     for key, value in cond.items():
-        if key == "classes" and not ({obj.cls, *obj.aliases} & set(value)):
+        if key == "classes" and not ({_norm(c) for c in (obj.cls, *obj.aliases)} & {_norm(v) for v in value}):
             return False
-        if key == "categories" and not (set(obj.categories) & set(value)):
+        if key == "categories" and not ({_norm(c) for c in obj.categories} & {_norm(v) for v in value}):
             return False
-        if key == "colors" and obj.color not in value:
+        if key == "colors" and _norm(obj.color) not in {_norm(v) for v in value}:
             return False
         if key == "attributes" and not all(_attribute(obj, k, v) for k, v in value.items()):
             return False
@@ -161,13 +162,25 @@ def _object(cond: dict[str, Any], obj: SceneObject | str, s: Situation, is_desti
     return True
 
 
+_FALSY_WORDS = {"", "no", "none", "false", "off", "0", "empty", "nothing", "n/a"}
+
+
+def _norm(value: Any) -> Any:
+    return value.strip().lower() if isinstance(value, str) else value
+
+
 def _attribute(obj: SceneObject, key: str, wanted: Any) -> bool:
-    have = obj.attributes.get(key)
+    """Perception's words compare without case; ``true`` means present and not a word for nothing."""
+    have = _norm(obj.attributes.get(key))
     if wanted is True:
-        return bool(have)
+        return have not in _FALSY_WORDS if isinstance(have, str) else bool(have)
     if isinstance(wanted, list):
-        return have in wanted
-    return have == wanted
+        return have in [_norm(w) for w in wanted]
+    return have == _norm(wanted)
+
+
+def _nan(value: Any) -> bool:
+    return isinstance(value, float) and math.isnan(value)
 
 
 def _edge_distance(dest: SceneObject, spot: tuple[float, float, float]) -> float:
@@ -184,6 +197,24 @@ def _uses(cond: dict[str, Any] | None, key: str) -> bool:
 
 
 # loading ----------------------------------------------------------------------------------------------
+def merge_hazards(shipped: Any, override: Any) -> Any:
+    """The shipped rules with an override's rules merged in by name (same name: replaced)."""
+    if not isinstance(shipped, list) or not isinstance(override, list):
+        return override
+
+    def name(rule: Any) -> str | None:
+        value = rule.get("name") if isinstance(rule, dict) else None
+        return value if isinstance(value, str) else None
+
+    by_name = {name(r): r for r in override if name(r) is not None}
+    merged = type(override)(by_name.pop(name(r), r) if name(r) is not None else r for r in shipped)
+    merged.extend(r for r in override if name(r) is None or name(r) in by_name)
+    for attr in ("line", "source", "item_lines"):
+        if hasattr(override, attr):
+            setattr(merged, attr, getattr(override, attr))
+    return merged
+
+
 def parse_hazards(node: Any) -> tuple[Hazard, ...]:
     if node is None:
         return ()
@@ -195,11 +226,18 @@ def parse_hazards(node: Any) -> tuple[Hazard, ...]:
             raise RulesError(f"{where(rule)}: hazards: each rule must be a mapping")
         _keys(rule, RULE_KEYS, "hazard rule")
         name = rule.get("name")
-        if not isinstance(name, str) or not name:
+        if name is None:
             raise RulesError(f"{where(rule)}: hazard rule: needs a 'name'")
+        if not isinstance(name, str) or not name.strip():
+            raise RulesError(f"{where(rule, 'name')}: hazard rule: name: must be a non-empty string, got {name!r}")
         if name in names:
             raise RulesError(f"{where(rule, 'name')}: hazard rule {name!r}: the name is used twice")
         names.add(name)
+        disabled = rule.get("disabled", False)
+        if not isinstance(disabled, bool):
+            raise RulesError(f"{where(rule, 'disabled')}: hazard rule {name!r}: disabled: must be true or false")
+        if disabled:  # {name: X, disabled: true} in an override switches a shipped rule off, on purpose
+            continue
         reason = rule.get("reason")
         if not isinstance(reason, str) or not reason.strip():
             raise RulesError(f"{where(rule)}: hazard rule {name!r}: needs a 'reason' to give the person")
@@ -221,6 +259,7 @@ def parse_hazards(node: Any) -> tuple[Hazard, ...]:
                 _condition(cond, f"hazard rule {name!r}: {part}", part == "destination")
         if target is None and destination is None and scene is None:
             raise RulesError(f"{where(rule)}: hazard rule {name!r}: needs a target, destination or scene condition")
+
         out.append(
             Hazard(
                 name=name,
@@ -254,11 +293,18 @@ def _condition(cond: Any, what: str, is_destination: bool) -> None:
             if not isinstance(value, dict) or not value:
                 raise RulesError(f"{at}: must be a mapping of attribute -> value")
             for v in value.values():
-                if not (isinstance(v, str | int | float | bool) or (isinstance(v, list) and v)):
-                    raise RulesError(f"{at}: values must be words, numbers, true, or lists of them")
+                items = v if isinstance(v, list) else [v]
+                scalar = all(isinstance(i, str | int | float | bool) and not _nan(i) for i in items)
+                if not items or not scalar:
+                    raise RulesError(f"{at}: values must be words, numbers, true, or lists of words or numbers")
         elif key in ("weight_over_kg", "near_edge_m"):
-            if isinstance(value, bool) or not isinstance(value, int | float) or value < 0:
-                raise RulesError(f"{at}: must be a non-negative number")
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, int | float)
+                or _nan(value)
+                or not 0 <= value < math.inf
+            ):
+                raise RulesError(f"{at}: must be a non-negative finite number")
             if key == "near_edge_m" and not is_destination:
                 raise RulesError(f"{at}: is a condition on the destination")
         elif key in ("over_payload", "is_user"):

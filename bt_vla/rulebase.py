@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from bt_vla.errors import RulesError
-from bt_vla.hazards import Hazard, parse_hazards
+from bt_vla.hazards import Hazard, merge_hazards, parse_hazards
 from bt_vla.resources import rules_dir
 from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, reading, where
 
@@ -294,7 +294,12 @@ def load_rules(override_dir: str | Path | None = None) -> RuleBase:
             override = _read(path)
             with reading(str(path)):
                 _check_keys(override, _SCHEMA[path.stem], "")
+            shipped = raw[path.stem].get("hazards") if path.stem == "safety" else None
             raw[path.stem] = _merge(raw[path.stem], override)
+            if shipped is not None and isinstance(override.get("hazards"), list):
+                # hazard rules merge by name: an override adds rules or replaces (or disables) one by its
+                # name, and never drops the shipped ones by accident
+                raw["safety"]["hazards"] = merge_hazards(shipped, override["hazards"])
             sources.append(str(path))
         if not found:
             raise RulesError(f"{directory}: holds no rule files; expected some of {_file_list()}")

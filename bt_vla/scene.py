@@ -125,12 +125,23 @@ def load_scene(path: str | Path, fixed_classes: Iterable[str] = ()) -> Scene:
 
 
 def _json(text: str, path: Path) -> Any:
+    def no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
+        keys = [k for k, _ in pairs]
+        dup = next((k for k in keys if keys.count(k) > 1), None)
+        if dup is not None:
+            raise ValueError(f"{path}: duplicate key {dup!r} in one JSON object")
+        return dict(pairs)
+
     try:
-        return json.loads(text)
+        return json.loads(text, object_pairs_hook=no_duplicates)
     except json.JSONDecodeError as exc:
         raise ValueError(f"{path}:{exc.lineno}: not valid JSON: {exc.msg}") from exc
     except RecursionError as exc:
         raise ValueError(f"{path}: nested too deeply to read") from exc
+    except ValueError as exc:  # e.g. an integer of thousands of digits
+        if str(exc).startswith(str(path)):
+            raise
+        raise ValueError(f"{path}: not valid JSON: {exc}") from exc
 
 
 MAX_OBJECTS = 5000  # a scene with more objects than this is refused (perception sends dozens)

@@ -318,8 +318,17 @@ class TreeLibrary:
     def path_of(self, name: str) -> Path:
         return self.directory / f"{name}.yaml"
 
+    def _inside(self, path: Path) -> bool:
+        """A tree file (or what its symlink points at) must stay inside the tree folder."""
+        try:
+            return path.resolve().is_relative_to(self.directory.resolve())
+        except OSError:
+            return False
+
     def get(self, name: str) -> TreeSpec:
         if name not in self._specs:
+            if self.path_of(name).exists() and not self._inside(self.path_of(name)):
+                raise TreeLoadError([f"{self.path_of(name)}: links outside the tree folder {self.directory}; refused"])
             spec = load_tree_spec(self.path_of(name))
             self._specs[name] = spec
             try:
@@ -339,6 +348,8 @@ class TreeLibrary:
                 raise TreeLoadError(
                     [f"{spec.source}:{line}: subtree '{sub}' not found in {self.directory}{_suggest(sub, known)}"]
                 )
+            if not self._inside(self.path_of(sub)):
+                raise TreeLoadError([f"{spec.source}:{line}: subtree '{sub}' links outside the tree folder; refused"])
             sub_spec = self._specs.get(sub) or load_tree_spec(self.path_of(sub))
             self._specs.setdefault(sub, sub_spec)
             problems = [

@@ -17,6 +17,8 @@ from bt_vla.clock import Clock, SimClock
 from bt_vla.robot import Arm, Robot
 from bt_vla.scene import Scene, SceneObject
 
+HELD_JITTER_M = 0.01  # a held object reported this close to where the hand has it is still in the hand
+
 
 @dataclass
 class Held:
@@ -83,7 +85,9 @@ class World:
             self.fault = event.fault
             return event.describe()
         oid = event.object_id
-        if event.kind == "add":
+        if event.kind == "add" and oid in self.objects:  # perception re-detected it: a move, not a new object
+            event = dataclasses.replace(event, kind="update", position=event.obj.position)
+        elif event.kind == "add":
             self.objects[oid] = event.obj
             self.removed.discard(oid)
             self.changed.add(oid)
@@ -100,11 +104,20 @@ class World:
             return event.describe()
         obj = self.objects[oid]
         if event.position is not None:
-            if self.held is not None and self.held.object_id == oid:
+            held = self.held is not None and self.held.object_id == oid
+            shift = float(np.linalg.norm(np.array(event.position) - np.array(obj.position)))
+            if held and shift <= HELD_JITTER_M:
+                pass  # perception noise on what the hand holds: it is still in the hand
+            elif held:
                 self.held = None  # seen somewhere else: it is no longer in the hand
                 self.lost.add(oid)
-            obj = obj.moved_to(event.position)
-            self.changed.add(oid)
+                self.objects[oid] = obj.moved_to(event.position)
+                self.settle(oid)  # and it falls onto whatever is under it
+                obj = self.objects[oid]
+                self.changed.add(oid)
+            else:
+                obj = obj.moved_to(event.position)
+                self.changed.add(oid)
         if event.weight is not None:
             obj = dataclasses.replace(obj, weight=event.weight)
         self.objects[oid] = obj

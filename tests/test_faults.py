@@ -132,16 +132,53 @@ def test_randomised_fault_episodes_keep_every_invariant(engine, seed):
     assert applied > 400  # the faults really land during runs, not only after them
 
 
-def test_the_invariant_checks_catch_a_robot_without_an_estop_guard(tmp_path):
-    """The checks can fail: with the e-stop guard switched off (and no hazard rule for it), an e-stop
-    pressed mid-motion lets actions tick on, and the episode reports it."""
-    (tmp_path / "safety.yaml").write_text("guards: [workspace, payload]\nhazards: []\n")
-    engine = Engine(rules_dir=tmp_path)
-    scene = engine.load_scene(SCENES / "kitchen.yaml")
+def test_the_invariant_checks_catch_a_robot_whose_guards_are_broken(monkeypatch, tmp_path):
+    """The checks can fail: with the safety decorator's guard check broken (it never finds a violation),
+    an e-stop pressed mid-motion lets actions tick on, and the episode reports it."""
     from bt_vla.fault_injection import Episode
+    from bt_vla.nodes.decorators import Safety
 
+    monkeypatch.setattr(Safety, "violation", lambda self: None)
+    engine = Engine()
+    scene = engine.load_scene(SCENES / "kitchen.yaml")
     result = run_episode(engine, scene, Episode("pick up the red cup", [Event(4, "estop", estop=True)]))
     assert any("with the e-stop engaged" in v for v in result.violations)
+
+
+def test_no_rule_base_or_tree_can_switch_the_estop_guard_off(tmp_path):
+    (tmp_path / "safety.yaml").write_text("guards: [payload]\nhazards: [{name: estop_engaged, disabled: true}]\n")
+    engine = Engine(rules_dir=tmp_path)
+    scene = engine.load_scene(SCENES / "kitchen.yaml")
+    record = engine.run("pick up the red cup", scene, events=[Event(10, "estop", estop=True)])
+    ctx = engine.last_context
+    assert record.outcome == "failure" and not [t for t in ctx.action_ticks if t[0] >= 10]
+
+
+def test_a_stop_mid_way_through_several_steps_reports_what_really_happened(engine, kitchen):
+    record, _ = staged(engine, kitchen, "pick up the red cup and put it on the tray", Event(25, "estop", estop=True))
+    assert record.decision == "safety_error" and record.outcome == "failure"
+    assert record.plan and record.final_positions["red_cup"][2] > 0.1  # picked, then stopped holding it
+    assert not any("nothing moves" in r for r in record.reasons)
+
+
+def test_re_adding_an_existing_id_is_a_move_and_jitter_keeps_the_hold(engine, kitchen):
+    from bt_vla.scene import SceneObject
+
+    again = SceneObject(id="red_cup", cls="cup", position=(0.2, -0.3, 0.05), size=(0.07, 0.07, 0.1), confidence=0.9)
+    record, _ = staged(engine, kitchen, "put the red cup on the tray", Event(21, "add", object_id="red_cup", obj=again))
+    assert next(c for c in record.safety if not c["passed"])["check"] == "target"
+    assert record.final_positions["red_cup"][2] == pytest.approx(0.05)  # it fell to the table, not left floating
+
+    from bt_vla.world import World
+
+    world = World.start(kitchen, engine.robot_for(kitchen)[0])
+    world.set_joints(world.q)
+    world.attach("red_cup")
+    here = world.objects["red_cup"].position
+    world.apply(Event(1, "update", object_id="red_cup", position=(here[0], here[1], here[2] + 0.0005)))
+    assert world.held is not None  # 0.5 mm of perception noise: still in the hand
+    world.apply(Event(2, "update", object_id="red_cup", position=(here[0] + 0.1, here[1], here[2])))
+    assert world.held is None and "red_cup" in world.lost
 
 
 def test_a_tick_that_blocks_trips_the_watchdog(engine, kitchen):

@@ -92,3 +92,38 @@ def test_a_robot_config_truncated_mid_file_names_itself(tmp_path):
     path.write_text((ROOT / "robots" / "panda.yaml").read_text()[:199])
     with pytest.raises(RobotConfigError, match=str(path)):
         load_robot_config(path)
+
+
+def test_log_paths_that_cannot_take_a_record_are_refused_before_the_run(tmp_path):
+    for target, message in (("/dev/full", "needs a regular file"), ("", "needs a file in an existing folder")):
+        out = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--log", target)
+        assert out.returncode == 2 and message in out.stderr
+
+
+def test_a_tree_symlinked_from_outside_the_tree_folder_is_refused(tmp_path):
+    from .conftest import TREES
+
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (outside / "pick_up.yaml").write_text((TREES / "pick_up.yaml").read_text())
+    trees = tmp_path / "trees"
+    trees.mkdir()
+    for name in ("place", "bring", "clarify"):
+        (trees / f"{name}.yaml").write_text((TREES / f"{name}.yaml").read_text())
+    (trees / "pick_up.yaml").symlink_to(outside / "pick_up.yaml")
+    out = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--trees", str(trees))
+    assert out.returncode == 2 and "links outside the tree folder" in out.stderr
+
+
+def test_json_scenes_with_duplicate_keys_or_giant_numbers_are_refused(tmp_path):
+    dup = tmp_path / "dup.json"
+    dup.write_text(
+        '{"objects": [{"id": "c", "id": "d", "class": "cup", "position": [0.4, 0, 0.05], '
+        '"size": [0.05, 0.05, 0.1], "confidence": 0.9}]}'
+    )
+    with pytest.raises(SceneError, match=r"dup\.json: duplicate key 'id'"):
+        load_scene(dup)
+    big = tmp_path / "big.json"
+    big.write_text('{"objects": [{"id": "c", "class": "cup", "position": [' + "9" * 5000 + ", 0, 0.05]}]}")
+    with pytest.raises(SceneError, match=r"big\.json: not valid JSON"):
+        load_scene(big)

@@ -149,7 +149,7 @@ def test_hazards_come_from_rules_overrides(tmp_path, engine):
         ("  - {name: x, target: {classes: [cup]}}", "needs a 'reason'"),
         ("  - {name: x, reason: r, target: {near_edge_m: 0.1}}", "is a condition on the destination"),
         ("  - {name: x, reason: r, target: {classes: []}}", "must be a non-empty list of words"),
-        ("  - {name: x, reason: r, target: {weight_over_kg: heavy}}", "must be a non-negative number"),
+        ("  - {name: x, reason: r, target: {weight_over_kg: heavy}}", "must be a non-negative finite number"),
         ("  - {name: x, reason: r}", "needs a target, destination or scene condition"),
         ("  - {name: x, reason: r, scene: {estop: maybe}}", "estop: must be true or false"),
         (
@@ -199,3 +199,47 @@ def test_the_shipped_rules_load_and_name_their_source():
         "hot_to_person",
     ]
     assert all(h.source.startswith(str(rules_dir() / "safety.yaml") + ":") for h in rules.safety.hazards)
+
+
+def test_an_override_merges_rules_by_name_and_can_disable_one_on_purpose(tmp_path):
+    (tmp_path / "safety.yaml").write_text(
+        "hazards:\n  - {name: no_bowls, tasks: [bring], target: {classes: [bowl]}, reason: no bowls today}\n"
+    )
+    rules = load_rules(tmp_path)
+    names = [h.name for h in rules.safety.hazards]
+    assert names[-1] == "no_bowls" and "sharp_to_person" in names  # the shipped rules stay
+    (tmp_path / "safety.yaml").write_text("hazards:\n  - {name: sharp_to_person, disabled: true}\n")
+    assert "sharp_to_person" not in [h.name for h in load_rules(tmp_path).safety.hazards]
+
+
+@pytest.mark.parametrize(
+    ("attributes", "refused"),
+    [
+        ({"temperature": "HOT"}, True),
+        ({"temperature": " Boiling "}, True),
+        ({"hot": "no"}, False),
+        ({"hot": "yes"}, True),
+    ],
+)
+def test_attribute_words_compare_without_case_and_no_means_no(engine, attributes, refused):
+    r = engine.run("bring me the mug", two_things({"class": "mug", "attributes": attributes}))
+    assert (r.decision == "safety_error") == refused, r.safety
+
+
+def test_contents_none_is_not_a_liquid(engine):
+    laptop = {"class": "laptop", "categories": ["electronics"]}
+    r = engine.run(
+        "put the glass on the laptop", two_things({"class": "glass", "attributes": {"contents": "none"}}, laptop)
+    )
+    assert r.outcome == "success"
+
+
+def test_rules_with_nan_or_nested_attribute_values_are_refused(tmp_path):
+    for rule, message in (
+        ("{name: x, reason: r, target: {weight_over_kg: .nan}}", "non-negative finite number"),
+        ("{name: x, reason: r, target: {attributes: {material: [{a: 1}]}}}", "lists of words or numbers"),
+        ("{name: 1, reason: r, target: {classes: [a]}}", "name: must be a non-empty string"),
+    ):
+        (tmp_path / "safety.yaml").write_text(f"hazards:\n  - {rule}\n")
+        with pytest.raises(RulesError, match=message):
+            load_rules(tmp_path)

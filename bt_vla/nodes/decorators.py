@@ -67,7 +67,7 @@ class Safety(py_trees.decorators.Decorator):
         guards = self.guards if self.guards is not None else ctx.rules.safety.guards
         world = ctx.world
         failed: tuple[str, str] | None = None
-        if "estop" in guards and world.estop:
+        if world.estop:  # always: no rule base or tree can switch the e-stop guard off
             failed = ("estop", "the emergency stop is engaged")
         elif "workspace" in guards and not in_workspace(ctx, world.hand_position()):
             failed = (

@@ -25,7 +25,8 @@ action_timeouts_s:
   close_gripper: 2.0
 
 # Hazard rules: checked (by the `hazard_free` node) before a task moves anything; the first that holds
-# refuses the task with its reason. Conditions are data (see bt_vla/hazards.py for every key): the
+# refuses the task with its reason. A --rules override merges by name: new names add rules, a known
+# name replaces that rule, and {name: X, disabled: true} switches one off. Conditions are data (see bt_vla/hazards.py for every key): the
 # object's classes, categories, colors, attributes, weight; the destination (is_user, near_edge_m);
 # the scene (estop); any / not. A rule with an unknown key is refused when the rules load.
 hazards:
@@ -64,7 +65,7 @@ hazards:
         - classes: [knife, scissors, blade, razor]
       not: {attributes: {sheathed: true}}
     destination: {is_user: true}
-    reason: "the robot cannot tell a blade from a handle, so it will not hand a sharp object to a person (it could come blade-first); ask it to put it down near you instead"
+    reason: "the robot cannot tell a blade from a handle, so it will not hand a sharp object to a person (it could come blade-first); ask it to put it on the table for you instead"
 
   - name: sharp_at_edge
     tasks: [place]
@@ -82,4 +83,4 @@ hazards:
         - attributes: {temperature: [hot, boiling]}
         - attributes: {hot: true}
     destination: {is_user: true}
-    reason: handing over something hot can burn the person; it will be set down instead if asked
+    reason: handing over something hot can burn the person; ask it to put it on the table for you instead
