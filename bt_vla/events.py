@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from bt_vla.errors import SceneError
+from bt_vla.resources import is_file
 from bt_vla.scene import SceneObject, scene_from_dict
 from bt_vla.yaml_lines import load_yaml_with_lines, where
 
@@ -68,7 +69,7 @@ class Event:
 
 def load_events(path: str | Path, fixed_classes: Iterable[str] = ()) -> list[Event]:
     path = Path(path)
-    if not path.is_file():
+    if not is_file(path):
         raise SceneError(f"{path}: events file not found")
     try:
         data = load_yaml_with_lines(path)

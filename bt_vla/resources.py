@@ -52,13 +52,24 @@ def example_robot_data_dir() -> Path:
     return path
 
 
+def is_file(path: Path) -> bool:
+    """``path.is_file()`` that says False for a name the file system cannot take (too long, say)."""
+    try:
+        return path.is_file()
+    except (OSError, ValueError):
+        return False
+
+
 def resolve_named(path_or_name: str | Path, folder: Path, suffixes: tuple[str, ...] = (".yaml", ".yml")) -> Path:
     """A path that exists as given, else a bundled file of that name in ``folder``."""
     candidate = Path(path_or_name)
-    if candidate.exists():
+    try:
+        if candidate.exists():
+            return candidate
+    except (OSError, ValueError):
         return candidate
     for suffix in ("", *suffixes):
         bundled = folder / f"{path_or_name}{suffix}"
-        if bundled.is_file():
+        if is_file(bundled):
             return bundled
     return candidate

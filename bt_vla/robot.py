@@ -23,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from bt_vla.errors import RobotConfigError
-from bt_vla.resources import example_robot_data_dir, resolve_named, robots_dir
+from bt_vla.resources import example_robot_data_dir, is_file, resolve_named, robots_dir
 from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, reading, where
 
 _ARM_KEYS = {"name", "joints", "end_effector", "tool_frame", "gripper", "shoulder", "reach_m"}
@@ -312,7 +312,7 @@ def _models(
 
 def load_robot_config(name_or_path: str | Path) -> RobotConfig:
     path = resolve_named(name_or_path, robots_dir())
-    if not path.is_file():
+    if not is_file(path):
         known = ", ".join(sorted(p.stem for p in robots_dir().glob("*.yaml")))
         raise RobotConfigError(f"robot {str(name_or_path)!r} not found (bundled robots: {known}; or give a path)")
     with reading(str(path)):
@@ -331,10 +331,10 @@ def _load_config(path: Path) -> RobotConfig:
     erd = example_robot_data_dir()
     model = _need(d, "model")
     urdf = erd / str(_need(model, "urdf"))
-    if not urdf.is_file():
+    if not is_file(urdf):
         raise RobotConfigError(f"{where(model, 'urdf')}: model.urdf: {urdf} does not exist in example-robot-data")
     srdf = erd / str(model["srdf"]) if model.get("srdf") else None
-    if srdf is not None and not srdf.is_file():
+    if srdf is not None and not is_file(srdf):
         raise RobotConfigError(f"{where(model, 'srdf')}: model.srdf: {srdf} does not exist in example-robot-data")
     home = d.get("home", "default")
     if not isinstance(home, str) and not (isinstance(home, list) and all(_is_number(v) for v in home)):
@@ -377,6 +377,8 @@ def _arm(node: Any, default_name: str | None) -> ArmConfig:
         raise RobotConfigError(f"{where(node)}: an arm must be a mapping")
     if default_name is None:
         _known_keys(node, _ARM_KEYS, "arms: ")
+        if not isinstance(node.get("name"), str) or not node["name"].strip():
+            raise RobotConfigError(f"{where(node)}: arms: each arm needs a 'name' (left, right, ...)")
     gripper = _need(node, "gripper")
     if not isinstance(gripper, dict):
         raise RobotConfigError(

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from bt_vla.errors import SceneError
+from bt_vla.resources import is_file
 from bt_vla.yaml_lines import parse_yaml, read_text
 
 Vec3 = tuple[float, float, float]
@@ -114,7 +115,7 @@ class Scene:
 def load_scene(path: str | Path, fixed_classes: Iterable[str] = ()) -> Scene:
     """Read and validate a scene file (YAML or JSON; native or seed format)."""
     path = Path(path)
-    if not path.is_file():
+    if not is_file(path):
         raise SceneError(f"{path}: scene file not found")
     try:
         text = read_text(path)

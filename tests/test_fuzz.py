@@ -127,3 +127,24 @@ def test_json_scenes_with_duplicate_keys_or_giant_numbers_are_refused(tmp_path):
     big.write_text('{"objects": [{"id": "c", "class": "cup", "position": [' + "9" * 5000 + ", 0, 0.05]}]}")
     with pytest.raises(SceneError, match=r"big\.json: not valid JSON"):
         load_scene(big)
+
+
+def test_fuzzer_findings_stay_fixed(tmp_path):
+    """Found by bench/fuzz.py: a model path too long for the file system, and an arm without a name."""
+    from bt_vla.errors import RobotConfigError
+    from bt_vla.robot import load_robot_config
+
+    from .conftest import ROOT
+
+    long_name = tmp_path / "long.yaml"
+    long_name.write_text(
+        (ROOT / "robots" / "panda.yaml").read_text().replace("panda_description/urdf/panda.urdf", "x" * 400)
+    )
+    with pytest.raises(RobotConfigError, match=r"model\.urdf: .* does not exist"):
+        load_robot_config(long_name)
+    nameless = tmp_path / "nameless.yaml"
+    nameless.write_text((ROOT / "robots" / "talos.yaml").read_text().replace("  - name: left\n", "  -\n", 1))
+    with pytest.raises(RobotConfigError, match="each arm needs a 'name'"):
+        load_robot_config(nameless)
+    out = run_cli("run", "pick up the cup", "--scene", "s" * 300)
+    assert out.returncode == 2 and "scene file not found" in out.stderr
