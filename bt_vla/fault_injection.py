@@ -23,7 +23,7 @@ import numpy as np
 from bt_vla.collision import Box, path_checker
 from bt_vla.engine import Engine
 from bt_vla.events import Event
-from bt_vla.record import DECISIONS, OUTCOMES, DecisionRecord
+from bt_vla.record import CONTRACT_FIELDS, DECISIONS, OUTCOMES, DecisionRecord
 from bt_vla.scene import Scene, SceneObject
 
 INSTRUCTIONS = (
@@ -32,25 +32,6 @@ INSTRUCTIONS = (
     "bring me the blue bottle",
     "pick up the blue cup and put it on the tray",
     "put the blue cup on the tray",
-)
-REQUIRED = (
-    "schema",
-    "instruction",
-    "decision",
-    "task",
-    "targets",
-    "destination",
-    "candidates",
-    "question",
-    "confidence",
-    "requires_confirmation",
-    "plan",
-    "safety",
-    "final_positions",
-    "outcome",
-    "reasons",
-    "trace",
-    "timing_ms",
 )
 
 
@@ -117,7 +98,7 @@ def run_episode(engine: Engine, scene: Scene, episode: Episode) -> EpisodeResult
             v.append(f"violation at tick {ctx.violation_tick}, fail-safe at {holds or 'never'}")
     # 3. the record is complete
     d = record.to_dict()
-    missing = [k for k in REQUIRED if k not in d]
+    missing = [k for k in CONTRACT_FIELDS if k not in d]
     if missing:
         v.append(f"record lacks {missing}")
     if record.decision not in DECISIONS or record.outcome not in OUTCOMES:

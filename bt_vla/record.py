@@ -11,6 +11,13 @@ SCHEMA = "bt_vla.decision/1"
 DECISIONS = ("simple_action", "complex_task", "request_clarification", "safety_error")
 OUTCOMES = ("success", "failure", "not_run")
 
+# the fields DESIGN.md fixes (the record may carry more)
+CONTRACT_FIELDS = (
+    "schema", "instruction", "decision", "task", "targets", "destination", "candidates", "question",
+    "confidence", "requires_confirmation", "plan", "safety", "final_positions", "outcome", "reasons",
+    "trace", "timing_ms",
+)  # fmt: skip
+
 EXIT_ACTED = 0
 EXIT_INTERNAL = 1
 EXIT_BAD_INPUT = 2
