@@ -35,8 +35,14 @@ class Resolution:
     noun: str | None = None  # the noun the last step was about, as said ("fruit"), for "the red one"
 
 
+_A_BEFORE_VOWEL = ("use", "uni", "one", "eu", "uk")  # "a user", "a unicorn", "a one-litre jug"
+_AN_BEFORE_CONSONANT = ("hour", "honest", "heir")
+
+
 def _article(phrase: str) -> str:
-    return f"{'an' if phrase[:1] in 'aeiou' else 'a'} {phrase}"
+    low = phrase.lower()
+    vowel = low[:1] in "aeiou" and not low.startswith(_A_BEFORE_VOWEL)
+    return f"{'an' if vowel or low.startswith(_AN_BEFORE_CONSONANT) else 'a'} {phrase}"
 
 
 def _what_i_see(objects: dict[str, SceneObject]) -> str:

@@ -346,3 +346,16 @@ def test_a_new_noun_through_rules_grounds_without_code_changes(tmp_path):
     r = engine.run("pick up the turquoise doohickey", s)
     assert r.decision == "simple_action" and r.targets == ["g1"] and r.unknown_words == []
     assert Engine().run("pick up the turquoise doohickey", s).decision == "request_clarification"
+
+
+def test_articles_follow_the_sound_not_the_letter():
+    from bt_vla.resolve import _article
+
+    assert [_article(w) for w in ("user", "apple", "unicorn", "umbrella", "hour glass", "red cup")] == [
+        "a user",
+        "an apple",
+        "a unicorn",
+        "an umbrella",
+        "an hour glass",
+        "a red cup",
+    ]
