@@ -25,7 +25,8 @@ from bt_vla.rulebase import GUARD_NAMES
             "list",
             choices=GUARD_NAMES,
             min_items=1,
-            doc="guards to check; default: the rule base's `guards` (estop, workspace, payload)",
+            doc="guards to check; default: the rule base's `guards` (estop, workspace, payload, target, obstacles);"
+            " the e-stop is checked whatever the list says",
         )
     },
     doc="Check guards before the child starts and on every tick while it runs; on a violation halt the "
