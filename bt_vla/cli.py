@@ -90,6 +90,11 @@ def _parser() -> argparse.ArgumentParser:
 
     show = sub.add_parser("show", help="print a behaviour tree")
     show.add_argument("tree", help="tree file or bundled tree name (pick_up)")
+    show.add_argument(
+        "--record",
+        metavar="FILE",
+        help="a decision record (run --json): mark each node with the status it ended with in that run",
+    )
     show.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
     rep = sub.add_parser(
@@ -397,12 +402,36 @@ def _show(args: argparse.Namespace) -> int:
         print(f"  param {name} ({req}): {decl.get('doc', '')}")
     placeholders = {p: d.get("default", f"<{p}>") for p, d in spec.params.items()}
     root = library.build(spec.name, None, placeholders, check_values=False)
-    print(
-        py_trees.display.unicode_tree(root)
-        if "utf" in (sys.stdout.encoding or "").lower()
-        else py_trees.display.ascii_tree(root)
-    )
+    visited = _statuses_from_record(args.record, root) if args.record else None
+    if visited is not None:
+        print(f"statuses from {args.record} (- marks a node that did not run)")
+    unicode = "utf" in (sys.stdout.encoding or "").lower()
+    draw = py_trees.display.unicode_tree if unicode else py_trees.display.ascii_tree
+    print(draw(root, show_status=visited is not None, visited=visited))
     return 0
+
+
+def _statuses_from_record(path: str, root) -> dict:
+    """Node id -> the last status that node reached in the record's trace. A tree that ran as a subtree
+    is matched by the end of its nodes' paths ("place/pick_up/lift" marks pick_up's "pick_up/lift")."""
+    from py_trees.common import Status
+
+    from bt_vla.yaml_lines import read_text
+
+    try:
+        record = json.loads(read_text(Path(path)))
+        trace = record["trace"]
+        last = {t["node"]: t["status"] for t in trace if t.get("status") in Status.__members__}
+    except (ValueError, KeyError, TypeError, RecursionError) as exc:
+        raise BtVlaError(f"{path}: not a decision record with a trace: {exc}") from exc
+    visited = {}
+    for node in root.iterate():
+        own = getattr(node, "path", node.name)
+        hit = last.get(own) or next((v for k, v in last.items() if k.endswith("/" + own)), None)
+        if hit is not None:
+            node.status = Status[hit]
+            visited[node.id] = node.status
+    return visited
 
 
 def _nodes(args: argparse.Namespace) -> int:

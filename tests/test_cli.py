@@ -159,3 +159,17 @@ def test_show_every_bundled_tree(name):
     proc = run_cli("show", name)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith(f"{name}: ") and "hold_position" in proc.stdout
+
+
+def test_show_marks_the_statuses_of_a_recorded_run(tmp_path):
+    record = run_cli("run", "put the red cup on the tray", "--scene", "kitchen", "--json").stdout
+    path = tmp_path / "r.json"
+    path.write_text(record)
+    out = run_cli("show", "pick_up", "--record", str(path))  # pick_up ran as place's subtree
+    lines = {line.strip().split(" [")[0].split(" ", 1)[-1]: line for line in out.stdout.splitlines()}
+    assert out.returncode == 0 and "statuses from" in out.stdout
+    assert lines["lift"].endswith("[✓]") and lines["holding"].endswith("[✕]")  # held_or_pick had to pick
+    assert lines["hold_position"].endswith("[-]")  # the fail-safe never ran
+    path.write_text("{}")
+    bad = run_cli("show", "pick_up", "--record", str(path))
+    assert bad.returncode == 2 and "not a decision record with a trace" in bad.stderr
