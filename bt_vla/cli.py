@@ -95,6 +95,8 @@ def _parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help="a decision record (run --json): mark each node with the status it ended with in that run",
     )
+    show.add_argument("--svg", metavar="FILE", help="also draw the tree to FILE as SVG (needs graphviz's dot)")
+    show.add_argument("--png", metavar="FILE", help="also draw the tree to FILE as PNG (needs graphviz's dot)")
     show.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
     rep = sub.add_parser(
@@ -408,6 +410,13 @@ def _show(args: argparse.Namespace) -> int:
     unicode = "utf" in (sys.stdout.encoding or "").lower()
     draw = py_trees.display.unicode_tree if unicode else py_trees.display.ascii_tree
     print(draw(root, show_status=visited is not None, visited=visited))
+    for fmt in ("svg", "png"):
+        target = getattr(args, fmt)
+        if target:
+            from bt_vla.tree_picture import render, to_dot
+
+            render(to_dot(root, with_status=visited is not None), Path(target), fmt)
+            print(f"bt-vla: drew {spec.name} to {target}", file=sys.stderr)
     return 0
 
 

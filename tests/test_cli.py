@@ -173,3 +173,40 @@ def test_show_marks_the_statuses_of_a_recorded_run(tmp_path):
     path.write_text("{}")
     bad = run_cli("show", "pick_up", "--record", str(path))
     assert bad.returncode == 2 and "not a decision record with a trace" in bad.stderr
+
+
+def test_show_draws_svg_and_png_with_one_shape_per_node(tmp_path):
+    import xml.etree.ElementTree as ET
+
+    from bt_vla.tree_loader import TreeLibrary
+
+    record = tmp_path / "r.json"
+    record.write_text(run_cli("run", "pick up the red cup", "--scene", "kitchen", "--json").stdout)
+    svg, png = tmp_path / "t.svg", tmp_path / "t.png"
+    out = run_cli("show", "pick_up", "--record", str(record), "--svg", str(svg), "--png", str(png))
+    assert out.returncode == 0, out.stderr
+    library = TreeLibrary()
+    nodes = list(library.build("pick_up", None, {"target": "x"}, check_values=False).iterate())
+    groups = [g for g in ET.parse(svg).iter("{http://www.w3.org/2000/svg}g") if g.get("class") == "node"]
+    assert len(groups) == len(nodes)
+    text = svg.read_text()
+    assert "#b7e4c7" in text and "#f4a6a6" in text  # succeeded and failed nodes coloured from the run
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_show_without_graphviz_says_what_to_install(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    from .conftest import ROOT
+
+    env = {**os.environ, "PATH": str(tmp_path)}  # no dot on this PATH
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "cli.py"), "show", "pick_up", "--svg", str(tmp_path / "t.svg")],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=60,
+    )
+    assert out.returncode == 2 and "graphviz's 'dot' is not installed" in out.stderr
