@@ -60,6 +60,11 @@ def _parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--json", action="store_true", help="print the decision record as JSON (stdout holds only it)")
     run.add_argument("--log", metavar="FILE", help="append the decision record to FILE as one JSON line (an audit log)")
+    run.add_argument(
+        "--report",
+        metavar="FILE",
+        help="write a one-page HTML report of the decision (trees drawn if dot is installed)",
+    )
     run.add_argument("--trace", action="store_true", help="add the tick-by-tick trace to the summary")
     run.add_argument("--debug", action="store_true", help="show Python tracebacks for internal errors")
 
@@ -197,9 +202,20 @@ def _run(args: argparse.Namespace) -> int:
     scene = engine.load_scene(_scene_path(args.scene))
     events = engine.load_events(args.events) if args.events else None
     log = _audit_log(args.log)
+    report = Path(args.report) if args.report else None
+    if report is not None and (report.is_dir() or not report.parent.is_dir()):
+        raise BtVlaError(f"{report}: --report needs a file in an existing folder")
     record = engine.run(args.instruction, scene, events=events)
     if log is not None:
         _append_log(log, record)
+    if report is not None:
+        from bt_vla.report import write_report
+
+        try:
+            write_report(report, record, engine.library)
+            print(f"bt-vla: report written to {report}", file=sys.stderr)
+        except BtVlaError as exc:  # the decision is made and printed below; a report that fails is a warning
+            print(f"bt-vla: warning: {exc}", file=sys.stderr)
     try:
         if args.json:
             sys.stdout.write(record.to_json() + "\n")

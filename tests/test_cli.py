@@ -210,3 +210,31 @@ def test_show_without_graphviz_says_what_to_install(tmp_path):
         timeout=60,
     )
     assert out.returncode == 2 and "graphviz's 'dot' is not installed" in out.stderr
+
+
+def test_report_is_one_self_contained_page_with_every_section(tmp_path):
+    import re
+
+    report = tmp_path / "report.html"
+    out = run_cli("run", "put the red cup on the tray", "--scene", "kitchen", "--report", str(report))
+    assert out.returncode == 0 and "report written" in out.stderr
+    page = report.read_text()
+    for section in (
+        "Decision",
+        "Reasons",
+        "Confidence",
+        "Grounding",
+        "Safety checks",
+        "Plan",
+        "Trees",
+        "Events",
+        "Timeline",
+    ):
+        assert f"<h2>{section}</h2>" in page
+    assert "red_cup" in page and "<svg" in page and "FAILED" not in page  # trees drawn, every check passed
+    assert not re.search(r"""(src|href)=["']https?:""", page)  # nothing fetched from the network
+    hostile = tmp_path / "hostile.html"
+    run_cli("run", "pick up the <script>alert(1)</script> cup", "--scene", "kitchen", "--report", str(hostile))
+    assert "<script>" not in hostile.read_text() and "&lt;script&gt;" in hostile.read_text()
+    bad = run_cli("run", "pick up the red cup", "--scene", "kitchen", "--report", str(tmp_path / "no" / "r.html"))
+    assert bad.returncode == 2 and "--report needs a file in an existing folder" in bad.stderr
