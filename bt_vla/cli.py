@@ -17,7 +17,7 @@ from pathlib import Path
 
 from bt_vla.errors import BtVlaError
 from bt_vla.record import EXIT_BAD_INPUT, EXIT_INTERNAL
-from bt_vla.resources import resolve_named, scenes_dir, trees_dir
+from bt_vla.resources import check_output_path, resolve_named, scenes_dir, trees_dir
 
 EPILOG = """\
 exit codes (run): 0 acted · 3 asked for clarification · 4 refused for safety ·
@@ -203,8 +203,8 @@ def _run(args: argparse.Namespace) -> int:
     events = engine.load_events(args.events) if args.events else None
     log = _audit_log(args.log)
     report = Path(args.report) if args.report else None
-    if report is not None and (report.is_dir() or not report.parent.is_dir()):
-        raise BtVlaError(f"{report}: --report needs a file in an existing folder")
+    if report is not None:
+        check_output_path(report, "--report")
     record = engine.run(args.instruction, scene, events=events)
     if log is not None:
         _append_log(log, record)
@@ -233,8 +233,7 @@ def _audit_log(value: str | None) -> Path | None:
     if value is None:
         return None
     path = Path(value)
-    if not value.strip() or path.is_dir() or not path.parent.is_dir():
-        raise BtVlaError(f"{value}: --log needs a file in an existing folder")
+    check_output_path(path, "--log")
     if path.exists() and not path.is_file():
         raise BtVlaError(f"{path}: --log needs a regular file (not a device or pipe)")
     try:
@@ -275,8 +274,8 @@ def _chat(args: argparse.Namespace) -> int:
     )
     scene = engine.load_scene(_scene_path(args.scene))
     history = Path(args.history) if args.history else None
-    if history is not None and (history.is_dir() or not history.parent.is_dir()):
-        raise BtVlaError(f"{history}: --history needs a file in an existing folder")
+    if history is not None:
+        check_output_path(history, "--history")
     if args.resume:
         session = Session.resume(engine, scene, Path(args.resume), history)
         print(f"bt-vla: resumed after turn {session.turn} from {args.resume}", file=sys.stderr)
@@ -437,26 +436,14 @@ def _show(args: argparse.Namespace) -> int:
 
 
 def _statuses_from_record(path: str, root) -> dict:
-    """Node id -> the last status that node reached in the record's trace. A tree that ran as a subtree
-    is matched by the end of its nodes' paths ("place/pick_up/lift" marks pick_up's "pick_up/lift")."""
-    from py_trees.common import Status
-
+    from bt_vla.tree_picture import mark_statuses
     from bt_vla.yaml_lines import read_text
 
     try:
-        record = json.loads(read_text(Path(path)))
-        trace = record["trace"]
-        last = {t["node"]: t["status"] for t in trace if t.get("status") in Status.__members__}
+        trace = json.loads(read_text(Path(path)))["trace"]
+        return mark_statuses(root, trace)
     except (ValueError, KeyError, TypeError, RecursionError) as exc:
         raise BtVlaError(f"{path}: not a decision record with a trace: {exc}") from exc
-    visited = {}
-    for node in root.iterate():
-        own = getattr(node, "path", node.name)
-        hit = last.get(own) or next((v for k, v in last.items() if k.endswith("/" + own)), None)
-        if hit is not None:
-            node.status = Status[hit]
-            visited[node.id] = node.status
-    return visited
 
 
 def _nodes(args: argparse.Namespace) -> int:

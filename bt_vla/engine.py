@@ -20,7 +20,7 @@ from py_trees.common import Status
 from bt_vla.clock import SimClock, WallClock
 from bt_vla.confidence import Confidence, combine
 from bt_vla.context import RunContext
-from bt_vla.errors import IKMemoryError, RobotConfigError
+from bt_vla.errors import BtVlaError, IKMemoryError, RobotConfigError
 from bt_vla.events import Event, load_events
 from bt_vla.executor import run_tree
 from bt_vla.ik_memory import IKMemory, load_memories, save_memories
@@ -31,6 +31,7 @@ from bt_vla.parser import parse, scene_vocabulary
 from bt_vla.planning import GraspPlan
 from bt_vla.record import DecisionRecord
 from bt_vla.resolve import Resolution, Resolver
+from bt_vla.resources import check_output_path
 from bt_vla.robot import Robot, floor_pose, load_robot, load_robot_config, pose_from_xyz_rpy
 from bt_vla.rulebase import RuleBase, load_rules
 from bt_vla.scene import Scene, load_scene, scene_from_dict
@@ -59,9 +60,10 @@ class Engine:
         self.realtime = realtime  # wall clock, one tick per tick_s (for hardware); else simulated time
         self.ik_memory_path = Path(ik_memory) if ik_memory is not None else None
         if self.ik_memory_path is not None:
-            where = self.ik_memory_path
-            if where.is_dir() or not where.parent.is_dir():
-                raise IKMemoryError(f"{where}: --ik-memory needs a file in an existing folder")
+            try:
+                check_output_path(self.ik_memory_path, "--ik-memory")
+            except BtVlaError as exc:
+                raise IKMemoryError(str(exc)) from exc
         self._memories: dict[str, dict[str, IKMemory]] = {}  # robot name -> arm -> warm starts
 
     def load_scene(self, path: str | Path) -> Scene:

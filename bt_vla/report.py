@@ -14,6 +14,7 @@ from typing import Any
 
 from bt_vla.errors import BtVlaError
 from bt_vla.record import DecisionRecord
+from bt_vla.resources import check_output_path
 from bt_vla.tree_loader import TreeLibrary
 
 _STYLE = """
@@ -43,21 +44,14 @@ def _tree_svgs(record: dict[str, Any], library: TreeLibrary) -> str:
         return "<p>No tree ran.</p>"
     if shutil.which("dot") is None:
         return "<p>Install graphviz (<code>dot</code>) to include pictures of the trees.</p>"
-    from py_trees.common import Status
+    from bt_vla.tree_picture import mark_statuses, to_dot
 
-    from bt_vla.tree_picture import to_dot
-
-    last = {t["node"]: t["status"] for t in record.get("trace", []) if t.get("status") in Status.__members__}
     parts = []
     for name in dict.fromkeys(names):
         spec = library.get(name)
         placeholders = {p: d.get("default", f"<{p}>") for p, d in spec.params.items()}
         root = library.build(name, None, placeholders, check_values=False)
-        for node in root.iterate():
-            own = getattr(node, "path", node.name)
-            hit = last.get(own) or next((v for k, v in last.items() if k.endswith("/" + own)), None)
-            if hit is not None:
-                node.status = Status[hit]
+        mark_statuses(root, record.get("trace", []))
         done = subprocess.run(["dot", "-Tsvg"], input=to_dot(root, True).encode(), capture_output=True, timeout=60)
         svg = done.stdout.decode("utf-8", "replace")
         svg = svg[svg.find("<svg") :] if "<svg" in svg else "<p>dot could not draw this tree.</p>"
@@ -155,8 +149,7 @@ def report_html(record: DecisionRecord | dict[str, Any], library: TreeLibrary | 
 
 
 def write_report(path: Path, record: DecisionRecord, library: TreeLibrary | None = None) -> None:
-    if path.is_dir() or not path.parent.is_dir():
-        raise BtVlaError(f"{path}: --report needs a file in an existing folder")
+    check_output_path(path, "--report")
     try:
         path.write_text(report_html(record, library), encoding="utf-8")
     except OSError as exc:

@@ -73,3 +73,11 @@ def resolve_named(path_or_name: str | Path, folder: Path, suffixes: tuple[str, .
         if is_file(bundled):
             return bundled
     return candidate
+
+
+def check_output_path(path: Path, option: str) -> None:
+    """Refuse, before any work, an output path that cannot be a file: a folder, or in a missing folder."""
+    from bt_vla.errors import BtVlaError
+
+    if not str(path).strip() or path.is_dir() or not path.parent.is_dir():
+        raise BtVlaError(f"{path}: {option} needs a file in an existing folder")

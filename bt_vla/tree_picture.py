@@ -16,8 +16,24 @@ from py_trees.common import Status
 
 from bt_vla.errors import BtVlaError
 from bt_vla.nodes.registry import lookup
+from bt_vla.resources import check_output_path
 
 FILL = {Status.SUCCESS: "#b7e4c7", Status.FAILURE: "#f4a6a6", Status.RUNNING: "#ffe08a", Status.INVALID: "#e9ecef"}
+
+
+def mark_statuses(root: py_trees.behaviour.Behaviour, trace: list[dict]) -> dict:
+    """Set each node's status to the last one the trace gives it; returns node id -> status (the form
+    py_trees' display takes). A tree that ran as a subtree is matched by the end of its nodes' paths
+    ("place/pick_up/lift" marks pick_up's "pick_up/lift")."""
+    last = {t["node"]: t["status"] for t in trace if t.get("status") in Status.__members__}
+    visited = {}
+    for node in root.iterate():
+        own = getattr(node, "path", node.name)
+        hit = last.get(own) or next((v for k, v in last.items() if k.endswith("/" + own)), None)
+        if hit is not None:
+            node.status = Status[hit]
+            visited[node.id] = node.status
+    return visited
 
 
 def _quote(text: str) -> str:
@@ -66,8 +82,7 @@ def render(dot_source: str, path: Path, fmt: str) -> None:
     dot = shutil.which("dot")
     if dot is None:
         raise BtVlaError("graphviz's 'dot' is not installed (Debian: apt install graphviz); needed for --svg/--png")
-    if path.is_dir() or not path.parent.is_dir():
-        raise BtVlaError(f"{path}: --{fmt} needs a file in an existing folder")
+    check_output_path(path, f"--{fmt}")
     done = subprocess.run(
         [dot, f"-T{fmt}", "-o", str(path)], input=dot_source.encode("utf-8"), capture_output=True, timeout=60
     )
