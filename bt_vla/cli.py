@@ -29,7 +29,10 @@ examples:
   bt-vla parse "could you please pick up the small cup"
   bt-vla chat --scene two_red_cups --history chat.jsonl
   bt-vla check trees/
-  bt-vla show trees/pick_up.yaml
+  bt-vla show trees/pick_up.yaml --svg pick_up.svg
+  bt-vla run "put the red cup on the tray" --scene kitchen --html plan.html --report report.html
+  bt-vla run "put the red cup on the tray" --scene kitchen --view
+  bt-vla play record.json --html plan.html --coarse
 """
 
 
@@ -65,6 +68,7 @@ def _parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help="write a one-page HTML report of the decision (trees drawn if dot is installed)",
     )
+    _playback_options(run)
     run.add_argument("--trace", action="store_true", help="add the tick-by-tick trace to the summary")
     run.add_argument("--debug", action="store_true", help="show Python tracebacks for internal errors")
 
@@ -116,9 +120,48 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("--scene", help="scene whose robot placement to use (default: the record's start)")
     rep.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
+    play = sub.add_parser(
+        "play",
+        help="watch a saved decision record's plan: live in meshcat, or as a self-contained HTML file",
+        description="Show the plan of a decision record (bt-vla run --json) on the robot model in its scene: "
+        "live in a meshcat viewer on 127.0.0.1 (--view) or as one HTML file that opens anywhere without a "
+        "server or network (--html).",
+        epilog='examples:\n  bt-vla run "put the red cup on the tray" --scene kitchen --json > record.json\n'
+        "  bt-vla play record.json --html plan.html\n  bt-vla play record.json --view",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    play.add_argument("record", help="a decision record JSON file, or - for stdin")
+    play.add_argument("--scene", help="the scene the record was made in (default: the bundled scene it names)")
+    play.add_argument("--robot", help="robot config (default: the record's robot)")
+    _playback_options(play)
+    play.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
     nodes = sub.add_parser("nodes", help="list the node types trees may use, with their parameters")
     nodes.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
     return p
+
+
+def _playback_options(parser: argparse.ArgumentParser) -> None:
+    """How to watch the plan: shared by run and play."""
+    group = parser.add_argument_group("watching the plan")
+    group.add_argument("--html", metavar="FILE", help="write the plan as one self-contained 3D HTML file (no server)")
+    group.add_argument(
+        "--view", action="store_true", help="play the plan in a meshcat viewer on 127.0.0.1 and print its URL"
+    )
+    group.add_argument(
+        "--meshcat-url",
+        metavar="ZMQ_URL",
+        help="send the plan to a meshcat server already running (tcp://127.0.0.1:6000) instead of starting one",
+    )
+    group.add_argument(
+        "--view-seconds",
+        metavar="S",
+        type=float,
+        help="with --view, stop the viewer after S seconds (default: keep it until Ctrl-C)",
+    )
+    group.add_argument(
+        "--coarse", action="store_true", help="draw the robot with its collision meshes (a much smaller --html file)"
+    )
 
 
 def _engine_options(parser: argparse.ArgumentParser) -> None:
@@ -160,6 +203,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "show": _show,
             "nodes": _nodes,
             "replay": _replay,
+            "play": _play,
         }
         return commands[args.command](args)
     except BtVlaError as exc:
@@ -205,6 +249,7 @@ def _run(args: argparse.Namespace) -> int:
     report = Path(args.report) if args.report else None
     if report is not None:
         check_output_path(report, "--report")
+    _check_playback_options(args)
     record = engine.run(args.instruction, scene, events=events)
     if log is not None:
         _append_log(log, record)
@@ -212,7 +257,9 @@ def _run(args: argparse.Namespace) -> int:
         from bt_vla.report import write_report
 
         try:
-            write_report(report, record, engine.library)
+            robot, _ = engine.robot_for(scene)
+            page = _playback_page_for_report(record.to_dict(), scene, robot, args)
+            write_report(report, record, engine.library, playback_page=page)
             print(f"bt-vla: report written to {report}", file=sys.stderr)
         except BtVlaError as exc:  # the decision is made and printed below; a report that fails is a warning
             print(f"bt-vla: warning: {exc}", file=sys.stderr)
@@ -225,7 +272,126 @@ def _run(args: argparse.Namespace) -> int:
     except BrokenPipeError:  # the reader (head, a closed pipe) left early: not our error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     _save_ik_memory(engine, args)
+    if args.html or args.view or args.meshcat_url:
+        try:
+            _watch(args, record.to_dict(), scene, engine.robot_for(scene)[0])
+        except BtVlaError as exc:  # the decision is made and printed; a playback that fails is a warning
+            print(f"bt-vla: warning: {exc}", file=sys.stderr)
     return record.exit_code
+
+
+def _check_playback_options(args: argparse.Namespace) -> None:
+    """Refuse unusable playback options before any work is done."""
+    if args.html:
+        check_output_path(Path(args.html), "--html")
+    if args.view_seconds is not None and not (args.view_seconds >= 0):
+        raise BtVlaError(f"--view-seconds: must be a number of seconds >= 0, got {args.view_seconds}")
+    if args.view_seconds is not None and not args.view:
+        raise BtVlaError("--view-seconds: only with --view")
+    if args.meshcat_url and not args.meshcat_url.startswith(("tcp://", "ipc://")):
+        raise BtVlaError(f"--meshcat-url: {args.meshcat_url!r} is not a ZeroMQ address (e.g. tcp://127.0.0.1:6000)")
+
+
+def _playback_page_for_report(record: dict, scene, robot, args: argparse.Namespace) -> str | None:
+    from bt_vla.playback import playback_page, prepare
+    from bt_vla.progress import Progress
+
+    try:
+        return playback_page(prepare(record, scene, robot, coarse=args.coarse, progress=Progress()))
+    except BtVlaError as exc:
+        print(f"bt-vla: warning: the report has no playback: {exc}", file=sys.stderr)
+        return None
+
+
+def _watch(args: argparse.Namespace, record: dict, scene, robot) -> None:
+    """--html and --view/--meshcat-url for run and play."""
+    from bt_vla.playback import prepare, write_html
+    from bt_vla.progress import Progress
+
+    progress = Progress()
+    playback = prepare(record, scene, robot, coarse=args.coarse, progress=progress)
+    motion = f"{playback.timeline.duration_s:.1f} s of motion, {len(playback.timeline.spans)} steps"
+    if args.html:
+        progress.note(f"exporting {args.html} ...")
+        size = write_html(Path(args.html), playback)
+        print(f"bt-vla: playback written to {args.html} ({size / 1e6:.1f} MB; {motion})", file=sys.stderr)
+    if args.view or args.meshcat_url:
+        _live_view(args, playback, motion)
+
+
+def _live_view(args: argparse.Namespace, playback, motion: str) -> None:
+    import signal
+    import time
+
+    from bt_vla.playback.server import LiveViewer
+
+    def stop(_signum, _frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, stop)
+    viewer = None
+    try:
+        viewer = LiveViewer(args.meshcat_url)
+        viewer.send(playback.commands)
+        print(f"bt-vla: watch the plan at {viewer.web_url} ({motion})", file=sys.stderr, flush=True)
+        if viewer.process is None:
+            return  # someone else's server: it keeps the scene
+        if args.view_seconds is None:
+            print("bt-vla: the viewer runs until Ctrl-C", file=sys.stderr, flush=True)
+            while True:
+                time.sleep(3600)
+        time.sleep(args.view_seconds)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        if viewer is not None:
+            started = viewer.process is not None
+            viewer.close()
+            if started:
+                print("bt-vla: viewer stopped", file=sys.stderr, flush=True)
+
+
+def _read_record(path: str) -> dict:
+    from bt_vla.yaml_lines import read_text
+
+    try:
+        text = sys.stdin.read() if path == "-" else read_text(Path(path))
+        record = json.loads(text)
+    except (ValueError, RecursionError, UnicodeDecodeError) as exc:
+        raise BtVlaError(f"{path}: cannot read a decision record: {exc}") from exc
+    if not isinstance(record, dict):
+        raise BtVlaError(f"{path}: not a decision record (a JSON object)")
+    return record
+
+
+def _play(args: argparse.Namespace) -> int:
+    from bt_vla.robot import load_robot
+    from bt_vla.scene import load_scene
+
+    if not (args.html or args.view or args.meshcat_url):
+        raise BtVlaError("play: nothing to do; give --html FILE, --view or --meshcat-url ZMQ_URL")
+    _check_robot_option(args)
+    _check_playback_options(args)
+    record = _read_record(args.record)
+    if args.scene:
+        scene_path = _scene_path(args.scene)
+    else:
+        named = record.get("scene")
+        scene_path = _scene_path(str(named)) if named else None
+        if scene_path is None or not scene_path.is_file():
+            raise BtVlaError(
+                f"{args.record}: the record names scene {named!r}, which is not a bundled scene; give --scene FILE"
+            )
+    scene = load_scene(scene_path)
+    if record.get("scene") and scene.name and record["scene"] != scene.name:
+        print(f"bt-vla: warning: the record was made in scene {record['scene']!r}, not {scene.name!r}", file=sys.stderr)
+    robot = load_robot(args.robot or str(record.get("robot") or scene.robot_name or "panda"), scene.robot_base)
+    try:
+        _watch(args, record, scene, robot)
+    except BtVlaError as exc:
+        raise type(exc)(f"{args.record}: {exc}") from exc
+    return 0
 
 
 def _audit_log(value: str | None) -> Path | None:
@@ -318,15 +484,8 @@ def _replay(args: argparse.Namespace) -> int:
     from bt_vla.replay import replay
     from bt_vla.robot import load_robot
     from bt_vla.scene import load_scene
-    from bt_vla.yaml_lines import read_text
 
-    try:
-        text = sys.stdin.read() if args.record == "-" else read_text(Path(args.record))
-        record = json.loads(text)
-    except (ValueError, RecursionError, UnicodeDecodeError) as exc:
-        raise BtVlaError(f"{args.record}: cannot read a decision record: {exc}") from exc
-    if not isinstance(record, dict):
-        raise BtVlaError(f"{args.record}: not a decision record (a JSON object)")
+    record = _read_record(args.record)
     name = args.robot or record.get("robot") or "panda"
     base = load_scene(_scene_path(args.scene)).robot_base if args.scene else None
     try:

@@ -23,6 +23,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
+from bt_vla.resources import mesh_package_root
 from bt_vla.robot import Arm
 
 HELD = "__held__"
@@ -64,7 +65,7 @@ class ArmGeometry:
         robot = arm.robot
         index = list(robot.arms).index(arm.arm_name)
         _, _, locked = robot.models.arms[index]
-        share = _package_root(robot.config.urdf)
+        share = mesh_package_root(robot.config.urdf)
         full_geometry = pin.buildGeomFromUrdf(
             robot.full_model, str(robot.config.urdf), pin.COLLISION, package_dirs=[share]
         )
@@ -95,14 +96,6 @@ class ArmGeometry:
         self.moving = [i for i, g in enumerate(geometry.geometryObjects) if g.parentJoint != 0]
         self.hand = {i for i in self.moving if geometry.geometryObjects[i].parentJoint == ee_joint}
         self.body_names = [_body_name(model, g) for g in geometry.geometryObjects]
-
-
-def _package_root(urdf) -> str:
-    """The folder that ``package://example-robot-data/robots/...`` mesh paths resolve against."""
-    for parent in urdf.parents:
-        if parent.name == "share" and (parent / "example-robot-data").is_dir():
-            return str(parent)
-    return str(urdf.parents[-1])
 
 
 def _body_name(model: pin.Model, obj: pin.GeometryObject) -> str:

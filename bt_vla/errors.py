@@ -42,3 +42,7 @@ class ReplayError(BtVlaError):
 
 class InstructionError(BtVlaError):
     """An instruction that cannot be used at all (for example, empty)."""
+
+
+class PlaybackError(BtVlaError):
+    """A plan cannot be shown: the record does not fit the robot or scene, or the viewer cannot start."""

@@ -1,7 +1,8 @@
 """A one-page HTML report of a decision, to read or to send to a colleague: the decision, the reasons,
 the confidence breakdown, the grounding candidates and their scores, the safety-check table, the plan,
-the trees that ran (drawn with graphviz and coloured by status, when ``dot`` is installed), the events and
-a tick-by-tick timeline. One self-contained file: no scripts, no network, no external styles.
+the 3D playback of the plan, the trees that ran (drawn with graphviz and coloured by status, when ``dot`` is
+installed), the events and a tick-by-tick timeline. One self-contained file: no network, no external
+styles; the only script is the playback's, inside a sandboxed frame.
 """
 
 from __future__ import annotations
@@ -59,7 +60,10 @@ def _tree_svgs(record: dict[str, Any], library: TreeLibrary) -> str:
     return "".join(parts)
 
 
-def report_html(record: DecisionRecord | dict[str, Any], library: TreeLibrary | None = None) -> str:
+def report_html(
+    record: DecisionRecord | dict[str, Any], library: TreeLibrary | None = None, playback_page: str | None = None
+) -> str:
+    """The page; ``playback_page`` (``bt_vla.playback.playback_page``) is embedded as a sandboxed frame."""
     r = record.to_dict() if isinstance(record, DecisionRecord) else record
     library = library or TreeLibrary()
     conf = r.get("confidence", {})
@@ -133,6 +137,7 @@ def report_html(record: DecisionRecord | dict[str, Any], library: TreeLibrary | 
         ("Grounding", grounding),
         ("Safety checks", safety),
         ("Plan", plan),
+        ("Playback", _playback_frame(playback_page)),
         ("Trees", _tree_svgs(r, library)),
         ("Events", events if r.get("events") else "<p>No world events.</p>"),
         ("Timeline", timeline),
@@ -148,9 +153,21 @@ def report_html(record: DecisionRecord | dict[str, Any], library: TreeLibrary | 
     )
 
 
-def write_report(path: Path, record: DecisionRecord, library: TreeLibrary | None = None) -> None:
+def _playback_frame(page: str | None) -> str:
+    if page is None:
+        return "<p>No playback (the robot meshes could not be loaded).</p>"
+    # srcdoc keeps the report one file; the frame may run its script but reaches nothing outside itself
+    return (
+        f"<iframe id='playback-frame' title='plan playback' sandbox='allow-scripts' "
+        f"style='width:100%;height:520px;border:1px solid #ccd' srcdoc=\"{html.escape(page, quote=True)}\"></iframe>"
+    )
+
+
+def write_report(
+    path: Path, record: DecisionRecord, library: TreeLibrary | None = None, playback_page: str | None = None
+) -> None:
     check_output_path(path, "--report")
     try:
-        path.write_text(report_html(record, library), encoding="utf-8")
+        path.write_text(report_html(record, library, playback_page), encoding="utf-8")
     except OSError as exc:
         raise BtVlaError(f"{path}: cannot write the report: {exc.strerror or exc}") from exc

@@ -52,6 +52,14 @@ def example_robot_data_dir() -> Path:
     return path
 
 
+def mesh_package_root(urdf: Path) -> str:
+    """The folder that ``package://example-robot-data/robots/...`` mesh paths resolve against."""
+    for parent in urdf.parents:
+        if parent.name == "share" and (parent / "example-robot-data").is_dir():
+            return str(parent)
+    return str(urdf.parents[-1])
+
+
 def is_file(path: Path) -> bool:
     """``path.is_file()`` that says False for a name the file system cannot take (too long, say)."""
     try:
