@@ -160,6 +160,14 @@ def _playback_options(parser: argparse.ArgumentParser) -> None:
         help="with --view, stop the viewer after S seconds (default: keep it until Ctrl-C)",
     )
     group.add_argument(
+        "--screenshot",
+        metavar="PNG",
+        help="save a picture of the playback (needs Chromium and playwright: pip install 'bt-vla[browser]')",
+    )
+    group.add_argument(
+        "--at", metavar="S", type=float, help="with --screenshot, the time into the plan to show (default: half way)"
+    )
+    group.add_argument(
         "--coarse", action="store_true", help="draw the robot with its collision meshes (a much smaller --html file)"
     )
 
@@ -272,7 +280,7 @@ def _run(args: argparse.Namespace) -> int:
     except BrokenPipeError:  # the reader (head, a closed pipe) left early: not our error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     _save_ik_memory(engine, args)
-    if args.html or args.view or args.meshcat_url:
+    if _watching(args):
         try:
             _watch(args, record.to_dict(), scene, engine.robot_for(scene)[0])
         except BtVlaError as exc:  # the decision is made and printed; a playback that fails is a warning
@@ -280,10 +288,18 @@ def _run(args: argparse.Namespace) -> int:
     return record.exit_code
 
 
+def _watching(args: argparse.Namespace) -> bool:
+    return bool(args.html or args.screenshot or args.view or args.meshcat_url)
+
+
 def _check_playback_options(args: argparse.Namespace) -> None:
     """Refuse unusable playback options before any work is done."""
     if args.html:
         check_output_path(Path(args.html), "--html")
+    if args.screenshot:
+        check_output_path(Path(args.screenshot), "--screenshot")
+    if args.at is not None and not args.screenshot:
+        raise BtVlaError("--at: only with --screenshot")
     if args.view_seconds is not None and not (args.view_seconds >= 0):
         raise BtVlaError(f"--view-seconds: must be a number of seconds >= 0, got {args.view_seconds}")
     if args.view_seconds is not None and not args.view:
@@ -315,8 +331,25 @@ def _watch(args: argparse.Namespace, record: dict, scene, robot) -> None:
         progress.note(f"exporting {args.html} ...")
         size = write_html(Path(args.html), playback)
         print(f"bt-vla: playback written to {args.html} ({size / 1e6:.1f} MB; {motion})", file=sys.stderr)
+    if args.screenshot:
+        _screenshot(args, playback, progress)
     if args.view or args.meshcat_url:
         _live_view(args, playback, motion)
+
+
+def _screenshot(args: argparse.Namespace, playback, progress) -> None:
+    import tempfile
+
+    from bt_vla.playback import write_html
+    from bt_vla.playback.browser import screenshot
+
+    progress.note(f"drawing {args.screenshot} in headless Chromium ...")
+    with tempfile.TemporaryDirectory(prefix="bt-vla-") as tmp:
+        page = Path(args.html) if args.html else Path(tmp) / "playback.html"
+        if not args.html:
+            write_html(page, playback)
+        shown = screenshot(page, Path(args.screenshot), args.at)
+    print(f"bt-vla: screenshot of the plan at {shown:.1f} s written to {args.screenshot}", file=sys.stderr)
 
 
 def _live_view(args: argparse.Namespace, playback, motion: str) -> None:
@@ -369,8 +402,8 @@ def _play(args: argparse.Namespace) -> int:
     from bt_vla.robot import load_robot
     from bt_vla.scene import load_scene
 
-    if not (args.html or args.view or args.meshcat_url):
-        raise BtVlaError("play: nothing to do; give --html FILE, --view or --meshcat-url ZMQ_URL")
+    if not _watching(args):
+        raise BtVlaError("play: nothing to do; give --html FILE, --screenshot PNG, --view or --meshcat-url ZMQ_URL")
     _check_robot_option(args)
     _check_playback_options(args)
     record = _read_record(args.record)
