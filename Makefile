@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: demo test install install-dev lint bench bench-robots clean
+.PHONY: demo test install install-dev lint bench bench-robots docs-images clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +30,14 @@ test: install-dev lint
 bench: install
 	$(BIN)/python bench/decision_latency.py
 	$(BIN)/python bench/language_accuracy.py
+
+# The README's pictures, made by bt-vla itself (screenshots need Chromium: apt install chromium)
+docs-images: install-dev
+	$(BIN)/bt-vla run "put the red cup on the tray" --scene kitchen --json > docs/place_record.json || true
+	$(BIN)/bt-vla show place --record docs/place_record.json --svg docs/place_tree.svg
+	$(BIN)/bt-vla play docs/place_record.json --screenshot docs/playback_place.png --at 3.1
+	$(BIN)/bt-vla run "bring me the red cup" --scene tiago_far --json > docs/bring_record.json || true
+	$(BIN)/bt-vla play docs/bring_record.json --screenshot docs/playback_tiago.png --at 26
 
 # IK (TRAC-IK's method), collision checks and warm starts: about four minutes on two cores
 bench-robots: install

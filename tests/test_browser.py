@@ -115,9 +115,10 @@ def test_the_play_button_and_the_seek_bar_drive_the_animation(browser, exported)
     page.evaluate("btPlayback.seek(0)")
     assert page.locator("#bt-play").inner_text() == "play"
     page.locator("#bt-play").click()
-    page.wait_for_timeout(600)
     assert page.locator("#bt-play").inner_text() == "pause"
-    assert 0.2 < float(page.locator("#bt-seek").input_value()) < page.evaluate("btPlayback.duration")
+    # the bar follows the animation as it plays (software rendering: allow a slow machine its time)
+    page.wait_for_function("parseFloat(document.getElementById('bt-seek').value) > 0.2", timeout=20_000)
+    assert float(page.locator("#bt-seek").input_value()) < page.evaluate("btPlayback.duration")
     page.locator("#bt-play").click()
     assert page.locator("#bt-play").inner_text() == "play"
     page.locator("#bt-seek").fill("2.5")  # an input event, as dragging the bar gives

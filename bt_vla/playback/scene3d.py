@@ -57,7 +57,12 @@ def scene_commands(
         cmds.append(mc.SetTransform(part.placement, path))
     cmds.extend(_object_commands(scene, targets, first.objects))
     cmds.extend(_destination_commands(scene, timeline))
-    cmds.extend(_camera_commands(scene, first.base))
+    robot_points = [
+        (f.base.homogeneous @ placements[k][j])[:3, 3]
+        for k, f in ((0, first), (len(timeline.frames) - 1, timeline.frames[-1]))
+        for j in joints
+    ] + [f.base.translation for f in timeline.frames]
+    cmds.extend(_camera_commands(scene, first.base, robot_points))
 
     animation = Animation(default_framerate=timeline.fps)
     moving = [j for j in joints if any(not np.allclose(p[j], placements[0][j], atol=1e-7) for p in placements)]
@@ -170,26 +175,40 @@ def _destination_commands(scene: Scene, timeline: Timeline) -> list[Any]:
     return cmds
 
 
-def _camera_commands(scene: Scene, base: pin.SE3) -> list[Any]:
-    """Look at the middle of the robot and the movable objects from one front corner, above the table:
-    the corner away from the person, who would otherwise stand between the camera and the robot."""
+def _camera_commands(scene: Scene, base: pin.SE3, robot_points: list[np.ndarray]) -> list[Any]:
+    """Look at the middle of the robot (where it starts, ends and drives) and the movable objects from one
+    front corner, above: the corner away from the person, who would otherwise stand in the way."""
     import meshcat.commands as mc
 
-    points = np.vstack([np.asarray(base.translation)] + [np.array(o.position) for o in scene.objects if not o.fixed])
+    points = np.vstack(
+        [np.asarray(p) for p in robot_points] + [np.array(o.position) for o in scene.objects if not o.fixed]
+    )
     centre = (points.min(axis=0) + points.max(axis=0)) / 2.0
     extent = float(np.max(points.max(axis=0) - points.min(axis=0)))
     distance = max(1.3, extent + 0.8)
     yaw = math.atan2(float(base.rotation[1, 0]), float(base.rotation[0, 0]))
-    sides = [np.array([math.cos(yaw + a), math.sin(yaw + a), 0.75]) for a in (-0.9, 0.9)]
+    # the front corners first, then the back ones; keep the one with the most room around the camera
+    candidates = [yaw + a for a in (-0.9, 0.9, -2.2, 2.2)]
+    offsets = [distance * _unit(np.array([math.cos(a), math.sin(a), 0.6])) for a in candidates]
+    obstacles = [(np.array(o.position), 0.5 * float(np.linalg.norm(o.size))) for o in scene.objects if o.fixed]
     if scene.user is not None:
-        user = np.array(scene.user)
-        sides.sort(key=lambda d: -float(np.linalg.norm(centre + distance * d / np.linalg.norm(d) - user)))
-    offset = distance * sides[0] / np.linalg.norm(sides[0])
+        obstacles.append((np.array(scene.user), 0.3))
+
+    def room(offset: np.ndarray) -> float:
+        eye = centre + offset
+        return min((float(np.linalg.norm(eye - c)) - r for c, r in obstacles), default=math.inf)
+
+    best = max(range(len(offsets)), key=lambda k: (min(room(offsets[k]), 1.0), -k))  # ties: the earlier
+    offset = offsets[best]
     cmds = [mc.SetTransform(_translation(centre), _top("Cameras", "default"))]
     # the camera node is y-up (three.js): scene z is its y and scene -y its z
     position = [float(offset[0]), float(offset[2]), float(-offset[1])]
     cmds.append(mc.SetProperty("position", position, _top("Cameras", "default", "rotated", "<object>")))
     return cmds
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
 
 
 def _translation(xyz: Any) -> np.ndarray:
