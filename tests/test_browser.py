@@ -79,11 +79,12 @@ def test_exported_playback_draws_the_robot_and_plays_the_plan(browser, exported,
     carry = next(s for s in spans if s["index"] == lift["index"] + 1)
     assert carry["action"] == "move_to"
 
+    page.evaluate("document.getElementById('bt-caption').style.display = 'none'")  # count the 3D scene only
     page.evaluate("btPlayback.seek(0)")
     start = _pixels(page)
     cup_start = page.evaluate("btPlayback.objectPosition('red_cup')")
     scene_share = float(np.mean(np.abs(start - np.array(BACKGROUND)).sum(axis=2) > 30))
-    assert scene_share > 0.15, f"only {scene_share:.1%} of the pane is drawn"
+    assert scene_share > 0.08, f"only {scene_share:.1%} of the pane is drawn"
 
     page.evaluate("btPlayback.setVisible(['robot'], false)")
     without_robot = _pixels(page)

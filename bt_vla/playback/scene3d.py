@@ -185,7 +185,7 @@ def _camera_commands(scene: Scene, base: pin.SE3, robot_points: list[np.ndarray]
     )
     centre = (points.min(axis=0) + points.max(axis=0)) / 2.0
     extent = float(np.max(points.max(axis=0) - points.min(axis=0)))
-    distance = max(1.3, extent + 0.8)
+    distance = max(1.1, 0.8 * extent + 0.5)
     yaw = math.atan2(float(base.rotation[1, 0]), float(base.rotation[0, 0]))
     # the front corners first, then the back ones; keep the one with the most room around the camera
     candidates = [yaw + a for a in (-0.9, 0.9, -2.2, 2.2)]
