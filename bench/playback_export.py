@@ -13,13 +13,13 @@ import time
 from pathlib import Path
 
 from bt_vla.engine import Engine
-from bt_vla.playback import prepare, write_html
 from bt_vla.playback import meshes as mesh_module
+from bt_vla.playback import prepare, write_html
 from bt_vla.resources import scenes_dir
 
 CASES = [
     ("panda", "kitchen", "put the red cup on the tray"),
-    ("ur5", "kitchen", "put the red cup on the tray"),
+    ("ur5", "household", "put the plastic spoon on the cutting board"),
     ("talos", "talos_table", "pick up the red cup"),
     ("tiago", "tiago_far", "bring me the red cup"),
 ]
@@ -30,7 +30,10 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3, help="builds per row for the cached time (median)")
     args = parser.parse_args()
     engine = Engine()
-    print(f"{'robot':<7} {'meshes':<8} {'load (s)':>9} {'build+write (s)':>16} {'size (MB)':>10} {'triangles':>10} {'motion (s)':>11}")
+    print(
+        f"{'robot':<7} {'meshes':<8} {'load (s)':>9} {'build+write (s)':>16} {'size (MB)':>10} {'triangles':>10}"
+        f" {'motion (s)':>11}"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         for robot_name, scene_name, instruction in CASES:
             scene = engine.load_scene(scenes_dir() / f"{scene_name}.yaml")
@@ -50,9 +53,10 @@ def main() -> None:
                     size = write_html(out, playback)
                     times.append(time.perf_counter() - t0)
                 times.sort()
+                kind = "coarse" if coarse else "visual"
                 print(
-                    f"{robot_name:<7} {'coarse' if coarse else 'visual':<8} {load:>9.2f} {times[len(times) // 2]:>16.2f}"
-                    f" {size / 1e6:>10.2f} {playback.triangles:>10,} {playback.timeline.duration_s:>11.1f}"
+                    f"{robot_name:<7} {kind:<8} {load:>9.2f} {times[len(times) // 2]:>16.2f} {size / 1e6:>10.2f}"
+                    f" {playback.triangles:>10,} {playback.timeline.duration_s:>11.1f}"
                 )
     engine.robot_override = None
 

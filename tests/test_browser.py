@@ -168,7 +168,7 @@ def test_live_viewer_page_receives_the_plan_over_loopback(browser, place, kitche
             timeout=30_000,
         )
         joints = page.evaluate("Object.keys(viewer.scene_tree.find(['meshcat', 'bt_vla', 'robot']).children)")
-        assert "panda_joint7" in joints
+        assert "panda_joint1" in joints
         assert page.evaluate("viewer.animator.duration") == pytest.approx(playback.timeline.duration_s, abs=0.05)
         page.close()
     assert browser.blocked == []

@@ -164,13 +164,15 @@ def test_scene_commands_draw_robot_objects_destination_and_animate_only_what_mov
     assert "/meshcat/bt_vla/objects/blue_cup/highlight" not in objects
     assert "/meshcat/bt_vla/destination/red_cup" in objects
     assert {f"/meshcat/bt_vla/objects/{o.id}/body" for o in kitchen.objects} <= objects
-    assert any(p.startswith("/meshcat/bt_vla/robot/panda_joint7/") for p in objects)
+    chain = "/".join(f"panda_joint{i}" for i in range(1, 8))  # nodes nest like the kinematic tree
+    assert f"/meshcat/bt_vla/robot/{chain}/panda_link7_0" in objects
     (animation,) = [c for c in lowered if c["type"] == "set_animation"]
     animated = {a["path"] for a in animation["animations"]}
     assert "/meshcat/bt_vla/objects/red_cup" in animated
     assert "/meshcat/bt_vla/objects/blue_cup" not in animated  # it never moves
     assert "/meshcat/bt_vla/robot" not in animated  # the Panda's base stays put
-    assert "/meshcat/bt_vla/robot/panda_joint1" in animated
+    joint_nodes = {p.rsplit("/", 1)[-1] for p in animated if p.startswith("/meshcat/bt_vla/robot/")}
+    assert joint_nodes == {f"panda_joint{i}" for i in range(1, 8)} | {"panda_finger_joint1", "panda_finger_joint2"}
     table = next(c for c in lowered if c["path"] == "/meshcat/bt_vla/objects/table/body")
     assert table["object"]["materials"][0]["opacity"] < 1.0  # fixed furniture is muted
 

@@ -25,7 +25,8 @@ def viewer_script() -> str:
 def pack(commands: list[Any]) -> list[bytes]:
     import umsgpack
 
-    return [umsgpack.packb(c.lower()) for c in commands]
+    # single-precision floats: transforms and keyframes need no more, and the file shrinks by a third
+    return [umsgpack.packb(c.lower(), force_float_precision="single") for c in commands]
 
 
 def playback_html(commands: list[Any], timeline: Timeline, caption: dict[str, str]) -> str:

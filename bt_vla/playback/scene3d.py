@@ -45,34 +45,38 @@ def scene_commands(
     for name in ("Background", "Grid", "Axes"):  # the page gives the background; a grid would cut tables
         cmds.append(mc.SetProperty("visible", False, _top(name)))
     data = robot_model.createData()
-    placements = [_joint_placements(robot_model, data, frame.q) for frame in timeline.frames]
-    joints = sorted({p.joint for p in parts})
+    kinematics = [_joint_placements(robot_model, data, frame.q) for frame in timeline.frames]
+    local = [k[1] for k in kinematics]
+    joints = _with_ancestors(robot_model, {p.joint for p in parts})
+    nodes = {j: _path(ROOT, "robot", *_joint_chain(robot_model, j)) for j in joints}
     first = timeline.frames[0]
     cmds.append(mc.SetTransform(first.base.homogeneous, _path(ROOT, "robot")))
     for j in joints:
-        cmds.append(mc.SetTransform(placements[0][j], _path(ROOT, "robot", _joint_node(robot_model, j))))
+        cmds.append(mc.SetTransform(local[0][j], nodes[j]))
     for part in parts:
-        path = _path(ROOT, "robot", _joint_node(robot_model, part.joint), part.name)
+        path = (nodes[part.joint] if part.joint else _path(ROOT, "robot")).append(part.name)
         cmds.append(mc.SetObject(part.geometry, _material(part.color[:3], part.color[3]), path))
         cmds.append(mc.SetTransform(part.placement, path))
     cmds.extend(_object_commands(scene, targets, first.objects))
     cmds.extend(_destination_commands(scene, timeline))
     robot_points = [
-        (f.base.homogeneous @ placements[k][j])[:3, 3]
+        (f.base.homogeneous @ kinematics[k][0][j])[:3, 3]
         for k, f in ((0, first), (len(timeline.frames) - 1, timeline.frames[-1]))
         for j in joints
     ] + [f.base.translation for f in timeline.frames]
     cmds.extend(_camera_commands(scene, first.base, robot_points))
 
     animation = Animation(default_framerate=timeline.fps)
-    moving = [j for j in joints if any(not np.allclose(p[j], placements[0][j], atol=1e-7) for p in placements)]
+    # nodes nest like the kinematic tree, so only a joint whose own angle changes needs keys
+    changes = np.max(np.abs(np.asarray(local) - np.asarray(local[0])), axis=(0, 2, 3))
+    moving = [j for j in joints if changes[j] > 1e-7]
     base_moves = any(not first.base.isApprox(f.base, 1e-9) for f in timeline.frames)
     for k, frame in enumerate(timeline.frames):
         at = frame.t * timeline.fps
         if base_moves:
             _key(animation, _path(ROOT, "robot"), at, frame.base.homogeneous)
         for j in moving:
-            _key(animation, _path(ROOT, "robot", _joint_node(robot_model, j)), at, placements[k][j])
+            _key(animation, nodes[j], at, local[k][j])
         for object_id, pose in frame.objects.items():
             _key(animation, _path(ROOT, "objects", object_id), at, pose.homogeneous)
     if animation.clips:
@@ -93,13 +97,30 @@ def _top(*names: str) -> Any:
     return Path(names)
 
 
-def _joint_node(model: pin.Model, joint: int) -> str:
-    return "base" if joint == 0 else model.names[joint]
+def _joint_chain(model: pin.Model, joint: int) -> list[str]:
+    """Joint names from the robot's root down to ``joint``: its node's path under ``robot``."""
+    chain = []
+    while joint > 0:
+        chain.append(model.names[joint])
+        joint = model.parents[joint]
+    return chain[::-1]
 
 
-def _joint_placements(model: pin.Model, data: pin.Data, q: np.ndarray) -> list[np.ndarray]:
+def _with_ancestors(model: pin.Model, joints: set[int]) -> list[int]:
+    out = set()
+    for j in joints:
+        while j > 0 and j not in out:
+            out.add(j)
+            j = model.parents[j]
+    return sorted(out)
+
+
+def _joint_placements(model: pin.Model, data: pin.Data, q: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Each joint's pose in the base frame and in its parent joint's frame."""
     pin.forwardKinematics(model, data, q)
-    return [data.oMi[j].homogeneous.copy() for j in range(model.njoints)]
+    world = [data.oMi[j].homogeneous.copy() for j in range(model.njoints)]
+    parent = [data.liMi[j].homogeneous.copy() for j in range(model.njoints)]
+    return world, parent
 
 
 def _key(animation: Any, path: Any, at: float, matrix: np.ndarray) -> None:

@@ -59,7 +59,8 @@ class LiveViewer:
 
         for command in commands:
             lowered = command.lower()
-            self._request(lowered["type"].encode(), lowered["path"].encode(), umsgpack.packb(lowered))
+            packed = umsgpack.packb(lowered, force_float_precision="single")  # as the HTML export has them
+            self._request(lowered["type"].encode(), lowered["path"].encode(), packed)
 
     def close(self) -> None:
         self._socket.close(linger=0)
