@@ -59,17 +59,21 @@ def scene_commands(
         cmds.append(mc.SetTransform(part.placement, path))
     cmds.extend(_object_commands(scene, targets, first.objects))
     cmds.extend(_destination_commands(scene, timeline))
+    # nodes nest like the kinematic tree, so only a joint whose own angle changes needs keys
+    changes = np.max(np.abs(np.asarray(local) - np.asarray(local[0])), axis=(0, 2, 3))
+    moving = [j for j in joints if changes[j] > 1e-7]
+    # the camera frames what moves (the working arm, not a humanoid's legs), where it drives, and the objects
+    moved_set = set(moving)
+    focus = [j for j in joints if moved_set & set(_ancestors(robot_model, j))] or joints
+    count = len(timeline.frames)
     robot_points = [
-        (f.base.homogeneous @ kinematics[k][0][j])[:3, 3]
-        for k, f in ((0, first), (len(timeline.frames) - 1, timeline.frames[-1]))
-        for j in joints
+        (timeline.frames[k].base.homogeneous @ kinematics[k][0][j])[:3, 3]
+        for k in sorted({0, count // 2, count - 1})
+        for j in focus
     ] + [f.base.translation for f in timeline.frames]
     cmds.extend(_camera_commands(scene, first.base, robot_points))
 
     animation = Animation(default_framerate=timeline.fps)
-    # nodes nest like the kinematic tree, so only a joint whose own angle changes needs keys
-    changes = np.max(np.abs(np.asarray(local) - np.asarray(local[0])), axis=(0, 2, 3))
-    moving = [j for j in joints if changes[j] > 1e-7]
     base_moves = any(not first.base.isApprox(f.base, 1e-9) for f in timeline.frames)
     for k, frame in enumerate(timeline.frames):
         at = frame.t * timeline.fps
@@ -104,6 +108,15 @@ def _joint_chain(model: pin.Model, joint: int) -> list[str]:
         chain.append(model.names[joint])
         joint = model.parents[joint]
     return chain[::-1]
+
+
+def _ancestors(model: pin.Model, joint: int) -> list[int]:
+    """``joint`` and the joints above it, up to (not including) the root."""
+    out = []
+    while joint > 0:
+        out.append(joint)
+        joint = model.parents[joint]
+    return out
 
 
 def _with_ancestors(model: pin.Model, joints: set[int]) -> list[int]:
@@ -219,8 +232,9 @@ def _camera_commands(scene: Scene, base: pin.SE3, robot_points: list[np.ndarray]
         eye = centre + offset
         return min((float(np.linalg.norm(eye - c)) - r for c, r in obstacles), default=math.inf)
 
-    best = max(range(len(offsets)), key=lambda k: (min(room(offsets[k]), 1.0), -k))  # ties: the earlier
-    offset = offsets[best]
+    # the first corner with a clear view (no furniture or person within 40 cm of the camera), else the roomiest
+    clear = [k for k in range(len(offsets)) if room(offsets[k]) > 0.4]
+    offset = offsets[clear[0] if clear else max(range(len(offsets)), key=lambda k: room(offsets[k]))]
     cmds = [mc.SetTransform(_translation(centre), _top("Cameras", "default"))]
     # the camera node is y-up (three.js): scene z is its y and scene -y its z
     position = [float(offset[0]), float(offset[2]), float(-offset[1])]
