@@ -19,6 +19,8 @@ from bt_vla.errors import BtVlaError
 from bt_vla.record import EXIT_BAD_INPUT, EXIT_INTERNAL
 from bt_vla.resources import check_output_path, resolve_named, scenes_dir, trees_dir
 
+MAX_VIEW_S = 7 * 24 * 3600.0  # --view-seconds and --at: a week is plenty, and keeps sleep() in range
+
 EPILOG = """\
 exit codes (run): 0 acted · 3 asked for clarification · 4 refused for safety ·
 5 execution failed, fail-safe ran · 2 bad input or usage · 1 internal error
@@ -266,8 +268,8 @@ def _run(args: argparse.Namespace) -> int:
 
         try:
             robot, _ = engine.robot_for(scene)
-            page = _playback_page_for_report(record.to_dict(), scene, robot, args)
-            write_report(report, record, engine.library, playback_page=page)
+            page, missing = _playback_page_for_report(record.to_dict(), scene, robot, args)
+            write_report(report, record, engine.library, playback_page=page, playback_missing=missing)
             print(f"bt-vla: report written to {report}", file=sys.stderr)
         except BtVlaError as exc:  # the decision is made and printed below; a report that fails is a warning
             print(f"bt-vla: warning: {exc}", file=sys.stderr)
@@ -285,6 +287,10 @@ def _run(args: argparse.Namespace) -> int:
             _watch(args, record.to_dict(), scene, engine.robot_for(scene)[0])
         except BtVlaError as exc:  # the decision is made and printed; a playback that fails is a warning
             print(f"bt-vla: warning: {exc}", file=sys.stderr)
+        except Exception as exc:  # a bug in the playback must not take the decision's exit code
+            if args.debug:
+                traceback.print_exc()
+            print(f"bt-vla: warning: internal error in the playback: {type(exc).__name__}: {exc}", file=sys.stderr)
     return record.exit_code
 
 
@@ -300,23 +306,28 @@ def _check_playback_options(args: argparse.Namespace) -> None:
         check_output_path(Path(args.screenshot), "--screenshot")
     if args.at is not None and not args.screenshot:
         raise BtVlaError("--at: only with --screenshot")
-    if args.view_seconds is not None and not (args.view_seconds >= 0):
-        raise BtVlaError(f"--view-seconds: must be a number of seconds >= 0, got {args.view_seconds}")
+    if args.view_seconds is not None and not (0 <= args.view_seconds <= MAX_VIEW_S):
+        raise BtVlaError(f"--view-seconds: must be between 0 and {MAX_VIEW_S} seconds, got {args.view_seconds}")
     if args.view_seconds is not None and not args.view:
         raise BtVlaError("--view-seconds: only with --view")
-    if args.meshcat_url and not args.meshcat_url.startswith(("tcp://", "ipc://")):
-        raise BtVlaError(f"--meshcat-url: {args.meshcat_url!r} is not a ZeroMQ address (e.g. tcp://127.0.0.1:6000)")
+    if args.at is not None and not (0 <= args.at <= MAX_VIEW_S):
+        raise BtVlaError(f"--at: must be a time into the plan in seconds (>= 0), got {args.at}")
+    if args.meshcat_url:
+        from bt_vla.playback.server import check_zmq_url
+
+        check_zmq_url(args.meshcat_url)
 
 
-def _playback_page_for_report(record: dict, scene, robot, args: argparse.Namespace) -> str | None:
+def _playback_page_for_report(record: dict, scene, robot, args: argparse.Namespace) -> tuple[str | None, str | None]:
+    """(the playback page for the report, None), or (None, why there is none)."""
     from bt_vla.playback import playback_page, prepare
     from bt_vla.progress import Progress
 
     try:
-        return playback_page(prepare(record, scene, robot, coarse=args.coarse, progress=Progress()))
+        return playback_page(prepare(record, scene, robot, coarse=args.coarse, progress=Progress())), None
     except BtVlaError as exc:
         print(f"bt-vla: warning: the report has no playback: {exc}", file=sys.stderr)
-        return None
+        return None, str(exc)
 
 
 def _watch(args: argparse.Namespace, record: dict, scene, robot) -> None:
@@ -366,7 +377,8 @@ def _live_view(args: argparse.Namespace, playback, motion: str) -> None:
     try:
         viewer = LiveViewer(args.meshcat_url)
         viewer.send(playback.commands)
-        print(f"bt-vla: watch the plan at {viewer.web_url} ({motion})", file=sys.stderr, flush=True)
+        server = f"; meshcat server pid {viewer.process.pid}" if viewer.process is not None else ""
+        print(f"bt-vla: watch the plan at {viewer.web_url} ({motion}{server})", file=sys.stderr, flush=True)
         if viewer.process is None:
             return  # someone else's server: it keeps the scene
         if args.view_seconds is None:
@@ -391,8 +403,18 @@ def _read_record(path: str) -> dict:
     try:
         text = sys.stdin.read() if path == "-" else read_text(Path(path))
         record = json.loads(text)
+    except json.JSONDecodeError as exc:
+        lines = [line for line in text.splitlines() if line.strip()]
+        if exc.msg == "Extra data" and len(lines) > 1:
+            raise BtVlaError(
+                f"{path}: holds {len(lines)} JSON lines (an audit log or chat history?); give one decision "
+                "record, e.g. one line of it saved to its own file"
+            ) from exc
+        raise BtVlaError(f"{path}: cannot read a decision record: {exc}") from exc
     except (ValueError, RecursionError, UnicodeDecodeError) as exc:
         raise BtVlaError(f"{path}: cannot read a decision record: {exc}") from exc
+    if isinstance(record, dict) and isinstance(record.get("record"), dict) and "plan" not in record:
+        record = record["record"]  # one line of bt-vla chat --json: the turn's record
     if not isinstance(record, dict):
         raise BtVlaError(f"{path}: not a decision record (a JSON object)")
     return record
@@ -412,6 +434,8 @@ def _play(args: argparse.Namespace) -> int:
     else:
         named = record.get("scene")
         scene_path = _scene_path(str(named)) if named else None
+        if not named:
+            raise BtVlaError(f"{args.record}: the record names no scene; give the scene it was made in: --scene FILE")
         if scene_path is None or not scene_path.is_file():
             raise BtVlaError(
                 f"{args.record}: the record names scene {named!r}, which is not a bundled scene; give --scene FILE"
@@ -419,7 +443,12 @@ def _play(args: argparse.Namespace) -> int:
     scene = load_scene(scene_path)
     if record.get("scene") and scene.name and record["scene"] != scene.name:
         print(f"bt-vla: warning: the record was made in scene {record['scene']!r}, not {scene.name!r}", file=sys.stderr)
-    robot = load_robot(args.robot or str(record.get("robot") or scene.robot_name or "panda"), scene.robot_base)
+    robot_name = args.robot or str(record.get("robot") or scene.robot_name or "panda")
+    try:
+        robot = load_robot(robot_name, scene.robot_base)
+    except BtVlaError as exc:
+        hint = "" if args.robot else " (the record's robot; give its config with --robot FILE)"
+        raise type(exc)(f"{exc}{hint}") from exc
     try:
         _watch(args, record, scene, robot)
     except BtVlaError as exc:

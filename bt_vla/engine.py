@@ -191,6 +191,7 @@ class Engine:
             "base": [*map(float, base.translation), *map(float, pin.rpy.matrixToRpy(base.rotation))],
             "q": {name: [float(v) for v in world.q_of(arm)] for name, arm in world.robot.arms.items()},
         }
+        start.update(_start_state(world, scene))
         ctx.reasons.extend(resolution.reasons)
         if scene.robot_name and robot.name != scene.robot_name:
             ctx.reasons.append(
@@ -355,6 +356,29 @@ def _grasp_entry(object_id: str, plan: GraspPlan) -> dict:
         x, y, yaw = floor_pose(plan.base)
         entry["base"] = [round(x, 4), round(y, 4), round(yaw, 4)]
     return entry
+
+
+def _start_state(world: World, scene: Scene) -> dict:
+    """What a conversation changed before this run, for a viewer that only has the scene file: objects
+    standing elsewhere, objects handed over (``gone``), and the object already in the hand."""
+    out: dict = {}
+    moved = {
+        oid: [float(v) for v in obj.position]
+        for oid, obj in world.objects.items()
+        if oid not in scene.ids or tuple(obj.position) != tuple(scene.get(oid).position)
+    }
+    if moved:
+        out["objects"] = moved
+    gone = sorted(set(scene.ids) - set(world.objects))
+    if gone:
+        out["gone"] = gone
+    if world.held is not None:
+        out["held"] = {
+            "object": world.held.object_id,
+            "arm": world.arm.arm_name,
+            "offset": [float(v) for v in world.held.offset_in_hand],
+        }
+    return out
 
 
 def _restore(world: World, memory: Memory) -> None:

@@ -61,9 +61,13 @@ def _tree_svgs(record: dict[str, Any], library: TreeLibrary) -> str:
 
 
 def report_html(
-    record: DecisionRecord | dict[str, Any], library: TreeLibrary | None = None, playback_page: str | None = None
+    record: DecisionRecord | dict[str, Any],
+    library: TreeLibrary | None = None,
+    playback_page: str | None = None,
+    playback_missing: str | None = None,
 ) -> str:
-    """The page; ``playback_page`` (``bt_vla.playback.playback_page``) is embedded as a sandboxed frame."""
+    """The page; ``playback_page`` (``bt_vla.playback.playback_page``) is embedded as a sandboxed frame,
+    and ``playback_missing`` says why there is none."""
     r = record.to_dict() if isinstance(record, DecisionRecord) else record
     library = library or TreeLibrary()
     conf = r.get("confidence", {})
@@ -137,7 +141,7 @@ def report_html(
         ("Grounding", grounding),
         ("Safety checks", safety),
         ("Plan", plan),
-        ("Playback", _playback_frame(playback_page)),
+        ("Playback", _playback_frame(playback_page, playback_missing)),
         ("Trees", _tree_svgs(r, library)),
         ("Events", events if r.get("events") else "<p>No world events.</p>"),
         ("Timeline", timeline),
@@ -153,9 +157,9 @@ def report_html(
     )
 
 
-def _playback_frame(page: str | None) -> str:
+def _playback_frame(page: str | None, missing: str | None) -> str:
     if page is None:
-        return "<p>No playback (the robot meshes could not be loaded).</p>"
+        return f"<p>No playback{': ' + _e(missing) if missing else ''}.</p>"
     # srcdoc keeps the report one file; the frame may run its script but reaches nothing outside itself
     return (
         f"<iframe id='playback-frame' title='plan playback' sandbox='allow-scripts' "
@@ -164,10 +168,14 @@ def _playback_frame(page: str | None) -> str:
 
 
 def write_report(
-    path: Path, record: DecisionRecord, library: TreeLibrary | None = None, playback_page: str | None = None
+    path: Path,
+    record: DecisionRecord,
+    library: TreeLibrary | None = None,
+    playback_page: str | None = None,
+    playback_missing: str | None = None,
 ) -> None:
     check_output_path(path, "--report")
     try:
-        path.write_text(report_html(record, library, playback_page), encoding="utf-8")
+        path.write_text(report_html(record, library, playback_page, playback_missing), encoding="utf-8")
     except OSError as exc:
         raise BtVlaError(f"{path}: cannot write the report: {exc.strerror or exc}") from exc

@@ -161,7 +161,7 @@ def test_live_viewer_page_receives_the_plan_over_loopback(browser, place, kitche
     playback = prepare(place, kitchen, coarse=True)
     with LiveViewer() as viewer:
         viewer.send(playback.commands)
-        page = browser.open(viewer.web_url, width=800, height=600)
+        page = browser.open(viewer.web_url, width=800, height=600, allow_loopback=True)
         page.wait_for_function(
             "typeof viewer !== 'undefined' && "
             "viewer.scene_tree.find(['meshcat', 'bt_vla', 'robot']).object.children.length > 0",
@@ -171,6 +171,8 @@ def test_live_viewer_page_receives_the_plan_over_loopback(browser, place, kitche
         assert "panda_joint1" in joints
         assert page.evaluate("viewer.animator.duration") == pytest.approx(playback.timeline.duration_s, abs=0.05)
         page.close()
+        process = viewer.process
+    assert process.poll() is not None  # the server stopped with the viewer
     assert browser.blocked == []
 
 

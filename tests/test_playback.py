@@ -6,6 +6,8 @@ from __future__ import annotations
 import copy
 import io
 import json
+import os
+import re
 import time
 import urllib.request
 from pathlib import Path
@@ -238,13 +240,85 @@ def test_live_server_listens_on_loopback_only_and_stops(place, kitchen):
         with LiveViewer(viewer.zmq_url) as other:
             assert other.web_url == viewer.web_url and other.process is None
         assert process.poll() is None
-    assert process.poll() is not None
-    assert _listening(port) == []
+    assert process.poll() is not None  # stopped (its sockets went with it)
 
 
-def test_live_viewer_refuses_a_bad_address():
-    with pytest.raises(PlaybackError, match="not a ZeroMQ address"):
-        LiveViewer("http://127.0.0.1:7000")
+@pytest.mark.parametrize(
+    "url", ["http://127.0.0.1:7000", "tcp://192.0.2.1:6000", "tcp://127.0.0.1", "tcp://localhost:abc", "ipc://"]
+)
+def test_live_viewer_refuses_an_address_off_this_machine_or_malformed(url):
+    with pytest.raises(PlaybackError, match="not the ZeroMQ address of a meshcat server on this machine"):
+        LiveViewer(url)
+
+
+def test_a_conversation_turn_starts_with_what_the_last_turn_left(engine, kitchen, panda):
+    from bt_vla.dialogue import Session
+
+    session = Session(engine, kitchen)
+    session.say("pick up the red cup")
+    record = session.say("put it on the tray").record.to_dict()
+    assert record["start"]["held"]["object"] == "red_cup"
+    timeline = build_timeline(record, panda, kitchen)
+    assert timeline.moved == ("red_cup",) and timeline.released_by == {"red_cup": "release"}
+    start = timeline.frames[0].objects["red_cup"].translation
+    assert start[2] > 0.15  # in the lifted hand, not on the table
+    np.testing.assert_allclose(timeline.frames[-1].objects["red_cup"].translation, [0.6, -0.35, 0.075], atol=0.01)
+    session.say("bring me the blue cup")
+    after = session.say("pick up the water bottle").record.to_dict()
+    assert "blue_cup" in after["start"]["gone"]
+    assert after["start"]["objects"]["red_cup"] == pytest.approx([0.6, -0.35, 0.07], abs=0.01)
+    playback = prepare(after, kitchen, coarse=True)
+    drawn = {c.lower()["path"] for c in playback.commands if type(c).__name__ == "SetObject"}
+    assert "/meshcat/bt_vla/objects/blue_cup/body" not in drawn  # handed to the person earlier
+    red = next(c.lower() for c in playback.commands if c.lower()["path"] == "/meshcat/bt_vla/objects/red_cup")
+    assert red["matrix"][12:15] == pytest.approx([0.6, -0.35, 0.07], abs=0.01)  # on the tray, where it was left
+
+
+def test_a_hand_over_is_marked_around_the_object(engine, kitchen):
+    record = engine.run("bring me the blue bottle", kitchen).to_dict()
+    playback = prepare(record, kitchen, coarse=True)
+    assert playback.timeline.released_by == {"water_bottle": "hand_over"}
+    marker = next(
+        c.lower()
+        for c in playback.commands
+        if c.lower()["path"] == "/meshcat/bt_vla/destination/water_bottle" and c.lower()["type"] == "set_object"
+    )
+    assert marker["object"]["geometries"][0]["type"] == "SphereGeometry"
+
+
+def test_object_ids_with_a_slash_stay_one_node(engine, tmp_path):
+    text = (SCENES / "kitchen.yaml").read_text().replace("id: blue_cup", "id: blue/cup")
+    (tmp_path / "slash.yaml").write_text(text)
+    scene = engine.load_scene(tmp_path / "slash.yaml")
+    record = engine.run("put the blue cup on the tray", scene).to_dict()
+    assert record["targets"] == ["blue/cup"]
+    paths = {c.lower()["path"] for c in prepare(record, scene, coarse=True).commands if hasattr(c, "path")}
+    assert "/meshcat/bt_vla/objects/blue%2Fcup" in paths and "/meshcat/bt_vla/objects/blue" not in paths
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (lambda r: r["start"]["q"].update(arm=[0.0, 0.1]), "start: q of arm 'arm' must be 7 finite numbers"),
+        (lambda r: r["start"].update(base=[0.0]), "start: base must be 3 or 6 finite numbers"),
+        (lambda r: r["plan"][0].update(arm="left"), "plan step 1 (open_gripper): panda has no arm 'left'"),
+        (lambda r: r["start"].update(objects={"ghost": [0, 0, 0]}), "the scene has no object 'ghost'"),
+    ],
+)
+def test_a_record_that_does_not_fit_the_robot_or_scene_is_refused(place, panda, kitchen, change, message):
+    bad = copy.deepcopy(place)
+    change(bad)
+    with pytest.raises(PlaybackError, match=re.escape(message)):
+        build_timeline(bad, panda, kitchen)
+
+
+def test_an_endless_drive_is_refused_before_sampling(engine):
+    scene = engine.load_scene(SCENES / "tiago_far.yaml")
+    record = engine.run("pick up the red cup", scene).to_dict()
+    drive = next(s for s in record["plan"] if s["action"] == "navigate")
+    drive["duration_s"] = 1e9
+    with pytest.raises(PlaybackError, match="runs past 3600 s of motion"):
+        build_timeline(record, load_robot("tiago", scene.robot_base), scene)
 
 
 # --- the real CLI ------------------------------------------------------------------------------------------
@@ -279,13 +353,28 @@ def test_play_errors_follow_the_exit_code_contract(tmp_path, place):
         (["play", str(tmp_path / "missing.json"), "--html", "x.html"], "missing.json"),
         (["play", str(record), "--scene", "kitchen", "--html", str(tmp_path / "no" / "p.html")], "--html needs a file"),
         (["play", str(record), "--scene", "kitchen", "--html", "p.html", "--view-seconds", "2"], "only with --view"),
-        (["play", str(record), "--scene", "kitchen", "--meshcat-url", "localhost:6000"], "not a ZeroMQ address"),
+        (["play", str(record), "--scene", "kitchen", "--meshcat-url", "localhost:6000"], "not the ZeroMQ address"),
+        (["play", str(record), "--scene", "kitchen", "--meshcat-url", "tcp://192.0.2.1:6000"], "on this machine"),
         (["play", str(record), "--scene", "kitchen", "--html", "p.html", "--at", "1"], "--at: only with --screenshot"),
+        (["play", str(record), "--scene", "kitchen", "--screenshot", "p.png", "--at", "nan"], "--at: must be a time"),
+        (["play", str(record), "--scene", "kitchen", "--view", "--view-seconds", "1e12"], "--view-seconds: must be"),
+        (
+            ["play", str(record), "--scene", "kitchen", "--robot", "mybot", "--html", "p.html"],
+            "robot 'mybot' not found",
+        ),
     ]
     for args, message in cases:
         proc = run_cli(*args)
         assert proc.returncode == 2, (args, proc.stderr)
         assert message in proc.stderr, (args, proc.stderr)
+    lines = tmp_path / "log.jsonl"
+    lines.write_text(json.dumps(place) + "\n" + json.dumps(place) + "\n")
+    proc = run_cli("play", str(lines), "--html", str(tmp_path / "p.html"))
+    assert proc.returncode == 2 and "holds 2 JSON lines (an audit log or chat history?)" in proc.stderr
+    unnamed = tmp_path / "unnamed.json"
+    unnamed.write_text(json.dumps(dict(place, scene=None)))
+    proc = run_cli("play", str(unnamed), "--html", str(tmp_path / "p.html"))
+    assert proc.returncode == 2 and "the record names no scene; give the scene it was made in" in proc.stderr
     tampered = copy.deepcopy(place)
     tampered["plan"][1]["path"]["q"][0][0] += 1.0
     record.write_text(json.dumps(tampered))
@@ -305,8 +394,8 @@ def test_run_view_starts_a_loopback_viewer_prints_its_url_and_stops_it():
     assert proc.returncode == 0, proc.stderr
     assert "watch the plan at http://127.0.0.1:" in proc.stderr
     assert proc.stderr.rstrip().endswith("viewer stopped")
-    port = int(proc.stderr.split("http://127.0.0.1:")[1].split("/")[0])
-    assert _listening(port) == []
+    pid = int(proc.stderr.split("meshcat server pid ")[1].split(")")[0])
+    assert not os.path.exists(f"/proc/{pid}"), "the meshcat server outlived bt-vla"
     assert time.monotonic() - started < 60
 
 
@@ -317,6 +406,24 @@ def test_report_embeds_the_playback(tmp_path):
     text = report.read_text()
     assert "<section id='playback'>" in text and "id='playback-frame'" in text and "sandbox='allow-scripts'" in text
     assert "MeshCat.Viewer" in text
+
+
+def test_play_takes_a_chat_json_line(tmp_path):
+    proc = run_cli("chat", "--scene", "kitchen", "--json", input="pick up the red cup\nput it on the tray\n")
+    assert proc.returncode == 0, proc.stderr
+    turn = tmp_path / "turn.json"
+    turn.write_text(proc.stdout.splitlines()[1])
+    out = tmp_path / "turn.html"
+    proc = run_cli("play", str(turn), "--html", str(out), "--coarse")
+    assert proc.returncode == 0, proc.stderr
+    assert "put it on the tray" in out.read_text()
+
+
+def test_a_report_says_why_it_has_no_playback(tmp_path):
+    from bt_vla.report import report_html
+
+    page = report_html({"instruction": "x", "plan": []}, playback_missing="plan step 2 (move_to): jumps")
+    assert "<p>No playback: plan step 2 (move_to): jumps.</p>" in page
 
 
 def test_scene_file_paths_work_for_play(tmp_path, place):

@@ -10,6 +10,7 @@ software renderer, so no GPU or display is needed.
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import shutil
 from collections.abc import Iterator
@@ -47,14 +48,15 @@ class Session:
     blocked: list[str] = field(default_factory=list)  # URLs pages tried to fetch from the network
     errors: list[str] = field(default_factory=list)  # uncaught script errors of its pages
 
-    def open(self, url: str, width: int = 1280, height: int = 800) -> Any:
-        """A page at ``url`` with every outside request refused; waits until a playback page is ready."""
+    def open(self, url: str, width: int = 1280, height: int = 800, allow_loopback: bool = False) -> Any:
+        """A page at ``url`` with every request refused but the file's own (and, with ``allow_loopback``,
+        127.0.0.1's, for the live viewer); refused URLs are kept in ``blocked``."""
         page = self.browser.new_page(viewport={"width": width, "height": height})
         page.on("pageerror", lambda exc: self.errors.append(str(exc)))
 
         def route(r: Any) -> None:
             target = r.request.url
-            if target.startswith(("file:", "data:", "about:", "blob:")) or _is_loopback(target):
+            if target.startswith(("file:", "data:", "about:", "blob:")) or (allow_loopback and _is_loopback(target)):
                 r.continue_()
             else:
                 self.blocked.append(target)
@@ -100,12 +102,23 @@ def chromium() -> Iterator[Session]:
 
 def screenshot(html: Path, out: Path, at_s: float | None = None, width: int = 1280, height: int = 800) -> float:
     """Save ``html``'s scene at ``at_s`` seconds (default: half way) as PNG; returns the time shown."""
-    with chromium() as session:
-        page = session.open(html.resolve().as_uri(), width, height)
-        session.wait_ready(page)
-        duration = float(page.evaluate("btPlayback.duration"))
-        t = duration / 2.0 if at_s is None else min(max(at_s, 0.0), duration)
-        page.evaluate(f"btPlayback.seek({t})")
-        page.wait_for_timeout(100)
-        page.screenshot(path=str(out))
+    from playwright.sync_api import Error
+
+    if at_s is not None and not math.isfinite(at_s):
+        raise PlaybackError(f"--at: must be a number of seconds, got {at_s}")
+    try:
+        with chromium() as session:
+            page = session.open(html.resolve().as_uri(), width, height)
+            session.wait_ready(page)
+            duration = float(page.evaluate("btPlayback.duration"))
+            t = duration / 2.0 if at_s is None else min(max(at_s, 0.0), duration)
+            page.evaluate("t => btPlayback.seek(t)", t)
+            page.wait_for_timeout(100)
+            png = page.screenshot()
+    except Error as exc:
+        raise PlaybackError(f"the screenshot failed in Chromium: {str(exc).splitlines()[0]}") from exc
+    try:
+        out.write_bytes(png)
+    except OSError as exc:
+        raise PlaybackError(f"{out}: cannot write the screenshot: {exc.strerror or exc}") from exc
     return t

@@ -129,7 +129,8 @@ _PAGE = """<!DOCTYPE html>
       show(t);
     }},
     objectPosition(id) {{
-      const node = viewer.scene_tree.find(["meshcat", "bt_vla", "objects", id]).object;
+      const name = id.replaceAll("%", "%25").replaceAll("/", "%2F");  // as scene3d names the node
+      const node = viewer.scene_tree.find(["meshcat", "bt_vla", "objects", name]).object;
       const v = new MeshCat.THREE.Vector3();
       node.getWorldPosition(v);
       viewer.scene_tree.find(["meshcat"]).object.worldToLocal(v);

@@ -3,7 +3,8 @@
 One list of commands feeds both outputs, the live viewer (sent over ZeroMQ) and the HTML export
 (embedded), so what a user watches live is what a colleague opens from the file. The tree under
 ``/bt_vla`` is: ``robot`` (the base pose) with one node per joint (its pose in the base frame) holding
-that joint's parts; ``objects/<id>`` with the body (and ``highlight`` on a target); ``destination/<id>``.
+that joint's parts; ``objects/<id>`` with the body (and ``highlight`` on a target); ``destination/<id>``
+(a '/' in an id is written ``%2F``).
 Only nodes that move get animation tracks, so a long drive does not repeat every static part.
 """
 
@@ -57,7 +58,7 @@ def scene_commands(
         path = (nodes[part.joint] if part.joint else _path(ROOT, "robot")).append(part.name)
         cmds.append(mc.SetObject(part.geometry, _material(part.color[:3], part.color[3]), path))
         cmds.append(mc.SetTransform(part.placement, path))
-    cmds.extend(_object_commands(scene, targets, first.objects))
+    cmds.extend(_object_commands(scene, targets, first.objects, timeline.gone))
     cmds.extend(_destination_commands(scene, timeline))
     # nodes nest like the kinematic tree, so only a joint whose own angle changes needs keys
     changes = np.max(np.abs(np.asarray(local) - np.asarray(local[0])), axis=(0, 2, 3))
@@ -75,14 +76,17 @@ def scene_commands(
 
     animation = Animation(default_framerate=timeline.fps)
     base_moves = any(not first.base.isApprox(f.base, 1e-9) for f in timeline.frames)
+    carried = [
+        i for i in first.objects if any(not first.objects[i].isApprox(f.objects[i], 1e-9) for f in timeline.frames)
+    ]
     for k, frame in enumerate(timeline.frames):
         at = frame.t * timeline.fps
         if base_moves:
             _key(animation, _path(ROOT, "robot"), at, frame.base.homogeneous)
         for j in moving:
             _key(animation, nodes[j], at, local[k][j])
-        for object_id, pose in frame.objects.items():
-            _key(animation, _path(ROOT, "objects", object_id), at, pose.homogeneous)
+        for object_id in carried:
+            _key(animation, _path(ROOT, "objects", _node(object_id)), at, frame.objects[object_id].homogeneous)
     if animation.clips:
         cmds.append(mc.SetAnimation(animation, play=True, repetitions=1))
     return cmds
@@ -168,13 +172,22 @@ def _body(obj: SceneObject) -> Any:
     return mg.Box([sx, sy, sz])
 
 
-def _object_commands(scene: Scene, targets: tuple[str, ...], moved: dict[str, pin.SE3]) -> list[Any]:
+def _node(object_id: str) -> str:
+    """A scene id as one node name: meshcat paths split on '/'."""
+    return object_id.replace("%", "%25").replace("/", "%2F")
+
+
+def _object_commands(
+    scene: Scene, targets: tuple[str, ...], moved: dict[str, pin.SE3], gone: tuple[str, ...]
+) -> list[Any]:
     import meshcat.commands as mc
     import meshcat.geometry as mg
 
     cmds = []
     for obj in scene.objects:
-        node = _path(ROOT, "objects", obj.id)
+        if obj.id in gone:
+            continue
+        node = _path(ROOT, "objects", _node(obj.id))
         pose = moved[obj.id].homogeneous if obj.id in moved else _translation(obj.position)
         cmds.append(mc.SetTransform(pose, node))
         rgb = COLORS.get((obj.color or "").lower(), UNKNOWN_COLOR)
@@ -192,20 +205,25 @@ def _object_commands(scene: Scene, targets: tuple[str, ...], moved: dict[str, pi
 
 
 def _destination_commands(scene: Scene, timeline: Timeline) -> list[Any]:
-    """A flat green pad under each carried object's final place (a ring of it, for a hand-over)."""
+    """Where each object the plan lets go of ends up: a flat green pad under it on a surface, a green
+    sphere around it where it was handed to the person."""
     import meshcat.commands as mc
     import meshcat.geometry as mg
 
     cmds = []
     by_id = {o.id: o for o in scene.objects}
     last = timeline.frames[-1]
-    for object_id in timeline.moved:
+    for object_id, action in timeline.released_by.items():
         obj = by_id[object_id]
         final = last.objects[object_id].translation
-        node = _path(ROOT, "destination", object_id)
-        pad = mg.Box([obj.size[0] + 0.03, obj.size[1] + 0.03, 0.004])
-        cmds.append(mc.SetObject(pad, _material(DESTINATION, 0.55), node))
-        cmds.append(mc.SetTransform(_translation([final[0], final[1], final[2] - obj.size[2] / 2.0 + 0.002]), node))
+        node = _path(ROOT, "destination", _node(object_id))
+        if action == "hand_over":
+            marker, at = mg.Sphere(0.5 * float(np.linalg.norm(obj.size)) + 0.02), final
+        else:
+            marker = mg.Box([obj.size[0] + 0.03, obj.size[1] + 0.03, 0.004])
+            at = [final[0], final[1], final[2] - obj.size[2] / 2.0 + 0.002]
+        cmds.append(mc.SetObject(marker, _material(DESTINATION, 0.4 if action == "hand_over" else 0.55), node))
+        cmds.append(mc.SetTransform(_translation(at), node))
     return cmds
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import select
 import subprocess
 import sys
@@ -21,6 +22,7 @@ from typing import Any
 from bt_vla.errors import PlaybackError
 
 LOOPBACK = "127.0.0.1"
+_LOOPBACK_TCP = re.compile(r"^tcp://(127\.0\.0\.1|localhost|\[::1\]):(\d{1,5})$")
 START_TIMEOUT_S = 20.0
 REPLY_TIMEOUT_S = 10.0
 
@@ -32,10 +34,14 @@ class LiveViewer:
         self.process: subprocess.Popen | None = None
         if zmq_url is None:
             self.process, zmq_url, self.web_url = _start_server()
-        elif not zmq_url.startswith(("tcp://", "ipc://")):
-            raise PlaybackError(f"--meshcat-url: {zmq_url!r} is not a ZeroMQ address (tcp://127.0.0.1:6000)")
+        else:
+            check_zmq_url(zmq_url)
         self.zmq_url = zmq_url
-        self._socket = _connect(zmq_url)
+        try:
+            self._socket = _connect(zmq_url)
+        except Exception as exc:  # zmq.ZMQError: an address zmq cannot use
+            self.close_process()
+            raise PlaybackError(f"cannot connect to the meshcat server at {zmq_url}: {exc}") from exc
         try:
             if self.process is None:
                 self.web_url = self._request(b"url").decode("utf-8")
@@ -64,6 +70,10 @@ class LiveViewer:
 
     def close(self) -> None:
         self._socket.close(linger=0)
+        self.close_process()
+
+    def close_process(self) -> None:
+        """Stop the server this viewer started (a server it only connected to keeps running)."""
         if self.process is not None and self.process.poll() is None:
             self.process.terminate()
             try:
@@ -78,6 +88,19 @@ class LiveViewer:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def check_zmq_url(zmq_url: str) -> None:
+    """Only a meshcat server on this machine: tcp on a loopback address, or an ipc socket file."""
+    match = _LOOPBACK_TCP.match(zmq_url)
+    if match and 0 < int(match.group(2)) < 65536:
+        return
+    if zmq_url.startswith("ipc://") and len(zmq_url) > len("ipc://"):
+        return
+    raise PlaybackError(
+        f"--meshcat-url: {zmq_url!r} is not the ZeroMQ address of a meshcat server on this machine "
+        "(tcp://127.0.0.1:PORT, tcp://localhost:PORT or ipc://PATH)"
+    )
 
 
 def _connect(zmq_url: str) -> Any:

@@ -22,6 +22,7 @@ from bt_vla.replay import replay
 from bt_vla.robot import Robot, pose_from_xyz_rpy
 from bt_vla.scene import Scene
 
+MAX_MOTION_S = 3600.0  # an hour of motion at 30 frames a second is ~100k frames: beyond that, refuse
 GRASPING = ("close_gripper",)
 OPENING = ("open_gripper", "release", "hand_over")
 
@@ -52,6 +53,8 @@ class Timeline:
     spans: list[Span]
     fps: int
     moved: tuple[str, ...]  # objects the plan carries, in the order it grasps them
+    gone: tuple[str, ...] = ()  # handed over in an earlier turn: not drawn
+    released_by: dict[str, str] = field(default_factory=dict)  # object -> the step that let go of it
 
     @property
     def duration_s(self) -> float:
@@ -82,10 +85,13 @@ def build_timeline(
     """The plan of ``record`` on ``robot`` in ``scene``, sampled at ``fps``.
 
     The record is first replayed (``bt_vla.replay``), so a plan that jumps, leaves the joint limits or
-    disagrees with itself is refused here with the replay's message rather than drawn wrongly.
+    disagrees with itself is refused here with the replay's message rather than drawn wrongly. A record
+    from a conversation starts where the last turn left things (its ``start`` says which objects stand
+    elsewhere, which were handed over, and what is already in the hand).
     """
     if fps <= 0 or gripper_s < 0:
         raise PlaybackError(f"fps must be positive and gripper_s not negative (got {fps}, {gripper_s})")
+    state, gone = _initial_state(record, robot, scene)
     start_base = robot.base
     try:
         replay(record, robot)
@@ -94,50 +100,93 @@ def build_timeline(
     model = robot.full_model
     data = model.createData()
     by_id = {o.id: o for o in scene.objects}
-    state = _initial_state(record, robot)
-    steps = record.get("plan") or []
     segments: list[tuple[Span, _Apply]] = []
     t = 0.0
-    moved: list[str] = []
-    for index, step in enumerate(steps):
+    moved = [object_id for object_id, _ in state.held.values()]
+    holding = {arm: object_id for arm, (object_id, _) in state.held.items()}
+    released_by: dict[str, str] = {}
+    for index, step in enumerate(record.get("plan") or []):
         action = str(step.get("action"))
+        where = f"plan step {index + 1} ({action})"
         arm_name = str(step.get("arm") or robot.primary.arm_name)
+        if arm_name not in robot.arms:
+            raise PlaybackError(f"{where}: {robot.name} has no arm {arm_name!r} (arms: {', '.join(robot.arms)})")
         target = step.get("target")
         if action == "navigate":
             duration, apply = float(step.get("duration_s") or 0.0), _drive(step)
+            if duration < 0:
+                raise PlaybackError(f"{where}: duration_s must not be negative, got {duration}")
         elif step.get("path"):
             duration, apply = _arm_motion(step, robot, arm_name)
         elif action in GRASPING:
-            if target not in by_id:
-                raise PlaybackError(f"plan step {index + 1} ({action}): the scene has no object {target!r}")
+            if target not in by_id or target in gone:
+                raise PlaybackError(f"{where}: the scene has no object {target!r}")
             if target not in moved:
                 moved.append(str(target))
+            holding[arm_name] = str(target)
             width = min(by_id[target].size[0], by_id[target].size[1])
             duration, apply = gripper_s, _fingers(robot, data, arm_name, width, grasp=str(target))
         elif action in OPENING:
+            if arm_name in holding:
+                released_by[holding.pop(arm_name)] = action
             duration, apply = gripper_s, _fingers(robot, data, arm_name, robot.arms[arm_name].gripper.max_opening_m)
         else:  # a step that moves nothing (hold_position, ...) still shows in the caption, for an instant
             duration, apply = 0.0, lambda s, _f: s
         span = Span(index, action, str(target) if target is not None else None, t, t + duration)
         segments.append((span, apply))
         t += duration
+        if not math.isfinite(t) or t > MAX_MOTION_S:
+            raise PlaybackError(f"{where}: the plan runs past {MAX_MOTION_S:.0f} s of motion; not drawn")
     for object_id in moved:
-        state.objects[object_id] = pin.SE3(np.eye(3), np.array(by_id[object_id].position, dtype=float))
+        if object_id not in state.objects:
+            state.objects[object_id] = pin.SE3(np.eye(3), np.array(by_id[object_id].position, dtype=float))
     frames = _sample(segments, state, fps, model, data, robot)
-    return Timeline(frames, [span for span, _ in segments], fps, tuple(moved))
+    return Timeline(frames, [span for span, _ in segments], fps, tuple(moved), gone, released_by)
 
 
-def _initial_state(record: dict[str, Any], robot: Robot) -> _State:
-    q = robot.q_home_full.copy()
+def _numbers(value: Any, lengths: tuple[int, ...], what: str) -> np.ndarray:
+    try:
+        out = np.array(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise PlaybackError(f"start: {what} must be numbers") from exc
+    if out.ndim != 1 or len(out) not in lengths or not np.all(np.isfinite(out)):
+        raise PlaybackError(f"start: {what} must be {' or '.join(map(str, lengths))} finite numbers")
+    return out
+
+
+def _initial_state(record: dict[str, Any], robot: Robot, scene: Scene) -> tuple[_State, tuple[str, ...]]:
     start = record.get("start") or {}
+    if not isinstance(start, dict):
+        raise PlaybackError("start: must be an object")
+    q = robot.q_home_full.copy()
+    arm_q = start.get("q") or {}
+    if not isinstance(arm_q, dict):
+        raise PlaybackError("start: q must map arm names to joint values")
+    for name in arm_q:
+        if name not in robot.arms:
+            raise PlaybackError(f"start: q: {robot.name} has no arm {name!r} (arms: {', '.join(robot.arms)})")
     for index, (name, arm) in enumerate(robot.arms.items()):
-        arm_q = np.array((start.get("q") or {}).get(name, arm.q_home), dtype=float)
-        q[robot.models.arms[index][1]] = arm_q
-    base = pose_from_xyz_rpy(start["base"]) if start.get("base") is not None else robot.base
-    opening = {}
-    for name, arm in robot.arms.items():
-        opening[name] = _opening_of(robot, arm.gripper.joints, arm.gripper.max_opening_m, q)
-    return _State(q, base, opening)
+        values = _numbers(arm_q[name], (arm.nq,), f"q of arm {name!r}") if name in arm_q else arm.q_home
+        q[robot.models.arms[index][1]] = values
+    base = pose_from_xyz_rpy(list(_numbers(start["base"], (3, 6), "base"))) if start.get("base") else robot.base
+    opening = {name: _opening_of(robot, a.gripper.joints, a.gripper.max_opening_m, q) for name, a in robot.arms.items()}
+    state = _State(q, base, opening)
+    ids = {o.id for o in scene.objects}
+    for object_id, position in (start.get("objects") or {}).items():
+        if object_id not in ids:
+            raise PlaybackError(f"start: objects: the scene has no object {object_id!r}")
+        state.objects[object_id] = pin.SE3(np.eye(3), _numbers(position, (3,), f"objects.{object_id}"))
+    gone = tuple(str(g) for g in start.get("gone") or [])
+    held = start.get("held")
+    if held:
+        object_id, arm_name = held.get("object"), held.get("arm") or robot.primary.arm_name
+        if object_id not in ids or arm_name not in robot.arms:
+            raise PlaybackError(f"start: held: no object {object_id!r} in the scene or no arm {arm_name!r}")
+        offset = _numbers(held.get("offset"), (3,), "held.offset")
+        state.held[arm_name] = (object_id, pin.SE3(np.eye(3), offset))
+        state.opening[arm_name] = min(scene.get(object_id).size[:2])
+        _set_fingers(robot, arm_name, state.opening[arm_name], state.q)
+    return state, gone
 
 
 def _opening_of(robot: Robot, joints: tuple[str, ...], max_opening: float, q: np.ndarray) -> float:
