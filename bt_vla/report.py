@@ -27,6 +27,20 @@ vertical-align:top;font-size:.92em}th{background:#f4f4f4}.pass{color:#1b7a3a}.fa
 """
 
 
+SECTIONS = (
+    "Decision",
+    "Reasons",
+    "Confidence",
+    "Grounding",
+    "Safety checks",
+    "Plan",
+    "Playback",
+    "Trees",
+    "Events",
+    "Timeline",
+)  # the report's sections, in order
+
+
 def _e(value: Any) -> str:
     return html.escape(str(value))
 
@@ -134,18 +148,19 @@ def report_html(
             for t in r.get("trace", [])
         ],
     )
-    sections = [
-        ("Decision", decision),
-        ("Reasons", reasons),
-        ("Confidence", confidence),
-        ("Grounding", grounding),
-        ("Safety checks", safety),
-        ("Plan", plan),
-        ("Playback", _playback_frame(playback_page, playback_missing)),
-        ("Trees", _tree_svgs(r, library)),
-        ("Events", events if r.get("events") else "<p>No world events.</p>"),
-        ("Timeline", timeline),
+    contents = [
+        decision,
+        reasons,
+        confidence,
+        grounding,
+        safety,
+        plan,
+        _playback_frame(playback_page, playback_missing),
+        _tree_svgs(r, library),
+        events if r.get("events") else "<p>No world events.</p>",
+        timeline,
     ]
+    sections = list(zip(SECTIONS, contents, strict=True))
     body = "".join(
         f"<section id='{_e(t.lower().replace(' ', '-'))}'><h2>{_e(t)}</h2>{c}</section>" for t, c in sections
     )

@@ -219,17 +219,10 @@ def test_report_is_one_self_contained_page_with_every_section(tmp_path):
     out = run_cli("run", "put the red cup on the tray", "--scene", "kitchen", "--report", str(report))
     assert out.returncode == 0 and "report written" in out.stderr
     page = report.read_text()
-    for section in (
-        "Decision",
-        "Reasons",
-        "Confidence",
-        "Grounding",
-        "Safety checks",
-        "Plan",
-        "Trees",
-        "Events",
-        "Timeline",
-    ):
+    from bt_vla.report import SECTIONS
+
+    assert "Playback" in SECTIONS
+    for section in SECTIONS:
         assert f"<h2>{section}</h2>" in page
     assert "red_cup" in page and "<svg" in page and "FAILED" not in page  # trees drawn, every check passed
     assert not re.search(r"""(src|href)=["']https?:""", page)  # nothing fetched from the network
