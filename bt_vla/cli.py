@@ -138,6 +138,28 @@ def _parser() -> argparse.ArgumentParser:
     _playback_options(play)
     play.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
+    ev = sub.add_parser(
+        "eval",
+        help="run a suite of labelled cases and score the rule base (accuracy, over-ask, overstep, latency)",
+        description="Decide every case of SUITE (a YAML or JSON-lines file, or a folder of them; see README "
+        "'Evaluating a rule base') and print decision, target and destination accuracy, over-ask and overstep "
+        "rates, safety violations, crashes and latency percentiles, overall and per tag.",
+        epilog="examples:\n  bt-vla eval tests/corpus\n  bt-vla gen --n 2000 --seed 1 --out suite.jsonl && "
+        "bt-vla eval suite.jsonl --workers 2 --out report.json --html report.html",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    ev.add_argument("suite", help="suite file (.yaml with 'cases', or .jsonl) or a folder of them")
+    ev.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: all cores)")
+    ev.add_argument(
+        "--scheduler", metavar="ADDRESS", help="run on a Dask cluster (tcp://host:8786; pip install 'bt-vla[dask]')"
+    )
+    ev.add_argument("--out", metavar="FILE", help="write the scores and every case's outcome as JSON")
+    ev.add_argument("--html", metavar="FILE", help="write the scores and the failed cases as one HTML page")
+    ev.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
+    ev.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
+    ev.add_argument("--failures", type=int, default=10, metavar="N", help="list the first N failed cases (default 10)")
+    ev.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
     nodes = sub.add_parser("nodes", help="list the node types trees may use, with their parameters")
     nodes.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
     return p
@@ -214,6 +236,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "nodes": _nodes,
             "replay": _replay,
             "play": _play,
+            "eval": _eval,
         }
         return commands[args.command](args)
     except BtVlaError as exc:
@@ -454,6 +477,49 @@ def _play(args: argparse.Namespace) -> int:
     except BtVlaError as exc:
         raise type(exc)(f"{args.record}: {exc}") from exc
     return 0
+
+
+def _eval(args: argparse.Namespace) -> int:
+    import time
+
+    from bt_vla.eval_report import eval_html, format_scores
+    from bt_vla.evaluate import EngineOptions, evaluate, report
+    from bt_vla.progress import Progress
+    from bt_vla.suite import load_suite
+
+    for option, value in (("--out", args.out), ("--html", args.html)):
+        if value:
+            check_output_path(Path(value), option)
+    if args.workers is not None and args.workers < 1:
+        raise BtVlaError(f"--workers: must be 1 or more, got {args.workers}")
+    if args.workers is not None and args.scheduler:
+        raise BtVlaError("--workers and --scheduler: give one (the Dask cluster has its own workers)")
+    cases = load_suite(args.suite)
+    options = EngineOptions(rules_dir=args.rules, trees_dir=args.trees)
+    from bt_vla.engine import Engine
+
+    Engine(rules_dir=args.rules, trees_dir=args.trees)  # bad rules or trees: refused here, not once per worker
+    started = time.perf_counter()
+    outcomes = evaluate(cases, workers=args.workers, scheduler=args.scheduler, options=options, progress=Progress())
+    seconds = time.perf_counter() - started
+    result = report(outcomes, seconds)
+    count = args.workers or os.cpu_count() or 1
+    how = f"Dask at {args.scheduler}" if args.scheduler else f"{count} worker{'s' if count > 1 else ''}"
+    print(f"{len(outcomes)} cases in {seconds:.1f} s ({len(outcomes) / seconds:.0f} decisions/s, {how})")
+    print(format_scores(result, failures=args.failures))
+    if args.out:
+        _write_text(Path(args.out), json.dumps(result, indent=1) + "\n", "--out")
+    if args.html:
+        _write_text(Path(args.html), eval_html(result, f"bt_vla eval: {args.suite}"), "--html")
+    return 0
+
+
+def _write_text(path: Path, text: str, option: str) -> None:
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise BtVlaError(f"{path}: {option}: cannot write it: {exc.strerror or exc}") from exc
+    print(f"bt-vla: {option.lstrip('-')} written to {path}", file=sys.stderr)
 
 
 def _audit_log(value: str | None) -> Path | None:

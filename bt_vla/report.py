@@ -18,7 +18,7 @@ from bt_vla.record import DecisionRecord
 from bt_vla.resources import check_output_path
 from bt_vla.tree_loader import TreeLibrary
 
-_STYLE = """
+STYLE = """
 body{font-family:system-ui,Helvetica,Arial,sans-serif;margin:2em auto;max-width:70em;color:#222}
 h1{font-size:1.5em}h2{font-size:1.15em;margin-top:1.6em;border-bottom:1px solid #ddd}
 table{border-collapse:collapse;margin:.4em 0}td,th{border:1px solid #ddd;padding:.25em .6em;text-align:left;
@@ -41,12 +41,12 @@ SECTIONS = (
 )  # the report's sections, in order
 
 
-def _e(value: Any) -> str:
+def esc(value: Any) -> str:
     return html.escape(str(value))
 
 
-def _table(headers: list[str], rows: list[list[str]]) -> str:
-    head = "".join(f"<th>{_e(h)}</th>" for h in headers)
+def html_table(headers: list[str], rows: list[list[str]]) -> str:
+    head = "".join(f"<th>{esc(h)}</th>" for h in headers)
     body = "".join("<tr>" + "".join(f"<td>{c}</td>" for c in row) + "</tr>" for row in rows)
     return f"<table><tr>{head}</tr>{body}</table>"
 
@@ -70,7 +70,7 @@ def _tree_svgs(record: dict[str, Any], library: TreeLibrary) -> str:
         done = subprocess.run(["dot", "-Tsvg"], input=to_dot(root, True).encode(), capture_output=True, timeout=60)
         svg = done.stdout.decode("utf-8", "replace")
         svg = svg[svg.find("<svg") :] if "<svg" in svg else "<p>dot could not draw this tree.</p>"
-        parts.append(f"<h3>{_e(name)}</h3><div class='tree'>{svg}</div>")
+        parts.append(f"<h3>{esc(name)}</h3><div class='tree'>{svg}</div>")
     return "".join(parts)
 
 
@@ -85,24 +85,24 @@ def report_html(
     r = record.to_dict() if isinstance(record, DecisionRecord) else record
     library = library or TreeLibrary()
     conf = r.get("confidence", {})
-    decision = f"<p class='decision'>{_e(r.get('decision'))} — outcome {_e(r.get('outcome'))}</p>" + _table(
+    decision = f"<p class='decision'>{esc(r.get('decision'))} — outcome {esc(r.get('outcome'))}</p>" + html_table(
         ["instruction", "task", "targets", "destination", "question"],
         [
             [
-                _e(r.get("instruction")),
-                _e(r.get("task")),
-                _e(", ".join(r.get("targets", []))),
-                _e(r.get("destination")),
-                _e(r.get("question") or ""),
+                esc(r.get("instruction")),
+                esc(r.get("task")),
+                esc(", ".join(r.get("targets", []))),
+                esc(r.get("destination")),
+                esc(r.get("question") or ""),
             ]
         ],
     )
-    reasons = "<ul>" + "".join(f"<li>{_e(x)}</li>" for x in r.get("reasons", [])) + "</ul>"
-    confidence = _table(
+    reasons = "<ul>" + "".join(f"<li>{esc(x)}</li>" for x in r.get("reasons", [])) + "</ul>"
+    confidence = html_table(
         ["overall", "level", "perception", "language", "grounding", "needs confirmation"],
         [
-            [_e(conf.get(k, "")) for k in ("overall", "level", "perception", "language", "grounding")]
-            + [_e(r.get("requires_confirmation"))]
+            [esc(conf.get(k, "")) for k in ("overall", "level", "perception", "language", "grounding")]
+            + [esc(r.get("requires_confirmation"))]
         ],
     )
     grounding_rows = []
@@ -111,40 +111,46 @@ def report_html(
             chosen = "✓" if c.get("id") == g.get("chosen") else ""
             grounding_rows.append(
                 [
-                    _e(g.get("reference")),
-                    _e(g.get("status")),
-                    _e(c.get("id")),
-                    _e(c.get("score")),
-                    _e(c.get("why")),
+                    esc(g.get("reference")),
+                    esc(g.get("status")),
+                    esc(c.get("id")),
+                    esc(c.get("score")),
+                    esc(c.get("why")),
                     chosen,
                 ]
             )
-    grounding = _table(["reference", "status", "candidate", "score", "why", "chosen"], grounding_rows)
-    safety = _table(
+    grounding = html_table(["reference", "status", "candidate", "score", "why", "chosen"], grounding_rows)
+    safety = html_table(
         ["check", "result", "detail"],
         [
             [
-                _e(c["check"]),
+                esc(c["check"]),
                 "<span class='pass'>passed</span>" if c["passed"] else "<span class='fail'>FAILED</span>",
-                _e(c["detail"]),
+                esc(c["detail"]),
             ]
             for c in r.get("safety", [])
         ],
     )
-    plan = _table(
+    plan = html_table(
         ["#", "action", "target", "params", "duration (s)"],
         [
-            [str(i + 1), _e(p.get("action")), _e(p.get("target")), _e(p.get("params", {})), _e(p.get("duration_s", ""))]
+            [
+                str(i + 1),
+                esc(p.get("action")),
+                esc(p.get("target")),
+                esc(p.get("params", {})),
+                esc(p.get("duration_s", "")),
+            ]
             for i, p in enumerate(r.get("plan", []))
         ],
     )
-    events = _table(
-        ["tick", "event", "what"], [[_e(e["tick"]), _e(e["event"]), _e(e["what"])] for e in r.get("events", [])]
+    events = html_table(
+        ["tick", "event", "what"], [[esc(e["tick"]), esc(e["event"]), esc(e["what"])] for e in r.get("events", [])]
     )
-    timeline = _table(
+    timeline = html_table(
         ["tick", "node", "status", "message"],
         [
-            [_e(t["tick"]), f"<code>{_e(t['node'])}</code>", _e(t["status"]), _e(t.get("message", ""))]
+            [esc(t["tick"]), f"<code>{esc(t['node'])}</code>", esc(t["status"]), esc(t.get("message", ""))]
             for t in r.get("trace", [])
         ],
     )
@@ -162,19 +168,19 @@ def report_html(
     ]
     sections = list(zip(SECTIONS, contents, strict=True))
     body = "".join(
-        f"<section id='{_e(t.lower().replace(' ', '-'))}'><h2>{_e(t)}</h2>{c}</section>" for t, c in sections
+        f"<section id='{esc(t.lower().replace(' ', '-'))}'><h2>{esc(t)}</h2>{c}</section>" for t, c in sections
     )
     title = f"bt_vla: {r.get('instruction', '')}"
     return (
-        f"<!doctype html><html lang='en'><head><meta charset='utf-8'><title>{_e(title)}</title>"
-        f"<style>{_STYLE}</style></head><body><h1>{_e(title)}</h1>"
-        f"<p>scene {_e(r.get('scene'))}, robot {_e(r.get('robot'))}</p>{body}</body></html>\n"
+        f"<!doctype html><html lang='en'><head><meta charset='utf-8'><title>{esc(title)}</title>"
+        f"<style>{STYLE}</style></head><body><h1>{esc(title)}</h1>"
+        f"<p>scene {esc(r.get('scene'))}, robot {esc(r.get('robot'))}</p>{body}</body></html>\n"
     )
 
 
 def _playback_frame(page: str | None, missing: str | None) -> str:
     if page is None:
-        return f"<p>No playback{': ' + _e(missing) if missing else ''}.</p>"
+        return f"<p>No playback{': ' + esc(missing) if missing else ''}.</p>"
     # srcdoc keeps the report one file; the frame may run its script but reaches nothing outside itself
     return (
         f"<iframe id='playback-frame' title='plan playback' sandbox='allow-scripts' "
