@@ -160,6 +160,21 @@ def _parser() -> argparse.ArgumentParser:
     ev.add_argument("--failures", type=int, default=10, metavar="N", help="list the first N failed cases (default 10)")
     ev.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
+    gen = sub.add_parser(
+        "gen",
+        help="generate a labelled suite of scenes and instructions (JSON lines) for bt-vla eval",
+        description="Build N cases procedurally from scenario templates (the bundled ones, or --templates): "
+        "objects, colours, sizes, positions, distractors, clutter, unreachable and overweight targets, low "
+        "detection confidence, each with the decision the rule base must reach.",
+        epilog="example:\n  bt-vla gen --n 10000 --seed 7 --out suite.jsonl",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    gen.add_argument("--n", type=int, required=True, help="how many cases")
+    gen.add_argument("--seed", type=int, default=0, help="the same seed gives the same suite (default 0)")
+    gen.add_argument("--out", required=True, metavar="FILE", help="the suite to write (JSON lines)")
+    gen.add_argument("--templates", metavar="FILE", help="scenario templates (default: the bundled ones)")
+    gen.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
     nodes = sub.add_parser("nodes", help="list the node types trees may use, with their parameters")
     nodes.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
     return p
@@ -237,6 +252,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "replay": _replay,
             "play": _play,
             "eval": _eval,
+            "gen": _gen,
         }
         return commands[args.command](args)
     except BtVlaError as exc:
@@ -511,6 +527,28 @@ def _eval(args: argparse.Namespace) -> int:
         _write_text(Path(args.out), json.dumps(result, indent=1) + "\n", "--out")
     if args.html:
         _write_text(Path(args.html), eval_html(result, f"bt_vla eval: {args.suite}"), "--html")
+    return 0
+
+
+def _gen(args: argparse.Namespace) -> int:
+    from bt_vla.progress import Progress
+    from bt_vla.scenario_gen import generate, load_templates, write_suite
+
+    if not 0 < args.n <= 10_000_000:
+        raise BtVlaError(f"--n: must be between 1 and 10,000,000, got {args.n}")
+    out = Path(args.out)
+    check_output_path(out, "--out")
+    templates = load_templates(args.templates)
+    progress = Progress()
+
+    def counted():
+        for i, case in enumerate(generate(args.n, args.seed, templates), start=1):
+            if i % 500 == 0 or i == args.n:
+                progress(i, args.n, "cases")
+            yield case
+
+    count = write_suite(out, counted())
+    print(f"bt-vla: {count} cases written to {out} (seed {args.seed}, templates {templates.source})", file=sys.stderr)
     return 0
 
 

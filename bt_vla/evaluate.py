@@ -95,14 +95,16 @@ def run_case(case: dict[str, Any], options: EngineOptions = EngineOptions()) -> 
     got = DECISION_KINDS.get(record.decision, record.decision)
     problems = []
     if got != c.expect:
-        problems.append(f"decided {record.decision}" + (f" ({record.question})" if record.question else ""))
+        failed = next((f"{s['check']}: {s['detail']}" for s in record.safety if not s["passed"]), None)
+        detail = record.question or failed
+        problems.append(f"decided {record.decision}" + (f" ({detail})" if detail else ""))
     target_ok = None if c.targets is None else list(record.targets) in [list(t) for t in c.targets]
     if target_ok is False:
         problems.append(f"targets {record.targets}, wanted {' or '.join(str(list(t)) for t in c.targets or ())}")
     destination_ok = None if c.destination is None else record.destination in c.destination
     if destination_ok is False:
         problems.append(f"destination {record.destination}, wanted {' or '.join(c.destination or ())}")
-    if c.candidates is not None and list(record.candidates) != list(c.candidates):
+    if c.candidates is not None and sorted(record.candidates) != sorted(c.candidates):
         problems.append(f"candidates {record.candidates}, wanted {list(c.candidates)}")
     out.update(
         got=got,

@@ -9,7 +9,7 @@ A case is a mapping:
     expect: act                          # act | ask | refuse
     targets: [red_cup]                   # optional: the objects it must act on; a list of lists = any of them
     destination: tray                    # optional: an id, or a list of acceptable ids
-    candidates: [red_cup, blue_cup]      # optional: the objects an "ask" must name
+    candidates: [red_cup, blue_cup]      # optional: the objects an "ask" must name (in any order)
     tags: [colour]                       # optional: metrics are broken down by tag
     id: kitchen-001                      # optional; default: file:line
 
