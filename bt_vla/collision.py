@@ -161,11 +161,14 @@ class PathChecker:
         self.names = {**dict(enumerate(geometry.body_names)), **{i: b for b, i in self.box_index.items()}}
         if held is not None:
             self.names[self.held_index] = f"{held.id} (held)"
-        self.pairs: list[tuple[int, int]] = []
-        for r in robot_bodies:
-            for b in self.box_index.values():
-                gm.addCollisionPair(pin.CollisionPair(r, b))
-                self.pairs.append((r, b))
+        # one call for every (robot body, box) pair: a Python loop of addCollisionPair costs more than the rest
+        wanted = np.zeros((gm.ngeoms, gm.ngeoms), dtype=bool)
+        box_ids = sorted(self.box_index.values())
+        wanted[np.ix_(robot_bodies, box_ids)] = True
+        wanted |= wanted.T
+        gm.setCollisionPairs(wanted, True)
+        robot_set = set(robot_bodies)  # the held box comes after the scene boxes: put the robot side first
+        self.pairs = [(p.first, p.second) if p.first in robot_set else (p.second, p.first) for p in gm.collisionPairs]
         self.gm = gm
         self.gd = gm.createData()
         for request in self.gd.collisionRequests:
@@ -197,9 +200,9 @@ class PathChecker:
             t = k / steps
             q = q_from + (q_to - q_from) * t
             if pin.computeCollisions(model, data, gm, gd, q, True):
-                for index, pair in enumerate(gm.collisionPairs):
+                for index, (robot_body, scene_body) in enumerate(self.pairs):
                     if gd.collisionResults[index].isCollision():
-                        return Contact(self.names[pair.first], self.names[pair.second], t, q)
+                        return Contact(self.names[robot_body], self.names[scene_body], t, q)
         return None
 
     def clear_at(
@@ -215,9 +218,9 @@ class PathChecker:
         """The contact at configuration ``q``, or None when it is free."""
         if self.clear_at(q, skip, touch):
             return None
-        for index, pair in enumerate(self.gm.collisionPairs):
+        for index, (robot_body, scene_body) in enumerate(self.pairs):
             if self.gd.collisionResults[index].isCollision():
-                return Contact(self.names[pair.first], self.names[pair.second], 1.0, q)
+                return Contact(self.names[robot_body], self.names[scene_body], 1.0, q)
         return None
 
     def configurations_checked(self, q_from: np.ndarray, q_to: np.ndarray, resolution: float) -> int:
