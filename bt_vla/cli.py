@@ -175,6 +175,16 @@ def _parser() -> argparse.ArgumentParser:
     gen.add_argument("--templates", metavar="FILE", help="scenario templates (default: the bundled ones)")
     gen.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
+    sch = sub.add_parser(
+        "schema",
+        help="print the JSON Schema of tree, scene or robot files (for YAML editors)",
+        description="Print (or --out write) the JSON Schema of a file kind, for editor completion and checks, "
+        "e.g. with the YAML language server: '# yaml-language-server: $schema=schemas/tree.schema.json'.",
+    )
+    sch.add_argument("kind", choices=("tree", "scene", "robot"))
+    sch.add_argument("--out", metavar="FILE", help="write it to FILE instead of stdout")
+    sch.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
     nodes = sub.add_parser("nodes", help="list the node types trees may use, with their parameters")
     nodes.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
     return p
@@ -253,6 +263,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "play": _play,
             "eval": _eval,
             "gen": _gen,
+            "schema": _schema,
         }
         return commands[args.command](args)
     except BtVlaError as exc:
@@ -549,6 +560,18 @@ def _gen(args: argparse.Namespace) -> int:
 
     count = write_suite(out, counted())
     print(f"bt-vla: {count} cases written to {out} (seed {args.seed}, templates {templates.source})", file=sys.stderr)
+    return 0
+
+
+def _schema(args: argparse.Namespace) -> int:
+    from bt_vla.schemas import schema
+
+    text = json.dumps(schema(args.kind), indent=2) + "\n"
+    if args.out:
+        check_output_path(Path(args.out), "--out")
+        _write_text(Path(args.out), text, "--out")
+    else:
+        sys.stdout.write(text)
     return 0
 
 
