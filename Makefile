@@ -30,6 +30,7 @@ test: install-dev lint
 bench: install
 	$(BIN)/python bench/decision_latency.py
 	$(BIN)/python bench/language_accuracy.py
+	$(BIN)/python bench/throughput.py
 
 # The README's pictures, made by bt-vla itself (screenshots need Chromium: apt install chromium)
 docs-images: install-dev

@@ -93,3 +93,13 @@ def test_wheel_install_finds_its_data(tmp_path):
         timeout=60,
     )
     assert check.returncode == 0 and "pick_up.yaml: ok" in check.stdout
+    gen = subprocess.run(  # the scenario templates travel inside the package
+        [sys.executable, "-m", "bt_vla.cli", "gen", "--n", "3", "--out", str(tmp_path / "suite.jsonl")],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert gen.returncode == 0 and str(target) in gen.stderr, gen.stderr
+    assert len((tmp_path / "suite.jsonl").read_text().splitlines()) == 3
