@@ -15,6 +15,8 @@ import traceback
 from collections.abc import Sequence
 from pathlib import Path
 
+import yaml
+
 from bt_vla.errors import BtVlaError
 from bt_vla.record import EXIT_BAD_INPUT, EXIT_INTERNAL
 from bt_vla.resources import check_output_path, resolve_named, scenes_dir, trees_dir
@@ -175,6 +177,24 @@ def _parser() -> argparse.ArgumentParser:
     gen.add_argument("--templates", metavar="FILE", help="scenario templates (default: the bundled ones)")
     gen.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
+    conv = sub.add_parser(
+        "convert",
+        help="convert trees to BehaviorTree.CPP v4 XML (Groot2) and back",
+        description="--to btcpp-xml: write a tree (and the subtrees it calls) as BehaviorTree.CPP v4 XML with a "
+        "TreeNodesModel, so Groot2 opens and edits it. --from btcpp-xml: read such XML back into tree YAML; "
+        "the result is checked like any tree (every motion under a safety decorator, a fail-safe at the end).",
+        epilog="examples:\n  bt-vla convert place --to btcpp-xml --out place.xml\n"
+        "  bt-vla convert place.xml --from btcpp-xml --out my_trees/",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    conv.add_argument("source", help="a tree file or bundled tree name (--to), or an XML file (--from)")
+    direction = conv.add_mutually_exclusive_group(required=True)
+    direction.add_argument("--to", choices=("btcpp-xml",), help="write the tree in this format")
+    direction.add_argument("--from", dest="from_format", choices=("btcpp-xml",), help="read a file in this format")
+    conv.add_argument("--out", metavar="PATH", help="output file (or, for several trees, a folder); default: stdout")
+    conv.add_argument("--trees", metavar="DIR", help="folder of trees the subtrees come from (default: bundled)")
+    conv.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
     sch = sub.add_parser(
         "schema",
         help="print the JSON Schema of tree, scene or robot files (for YAML editors)",
@@ -264,6 +284,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "eval": _eval,
             "gen": _gen,
             "schema": _schema,
+            "convert": _convert,
         }
         return commands[args.command](args)
     except BtVlaError as exc:
@@ -561,6 +582,55 @@ def _gen(args: argparse.Namespace) -> int:
     count = write_suite(out, counted())
     print(f"bt-vla: {count} cases written to {out} (seed {args.seed}, templates {templates.source})", file=sys.stderr)
     return 0
+
+
+def _convert(args: argparse.Namespace) -> int:
+    from bt_vla.btcpp_xml import import_trees, to_xml
+    from bt_vla.tree_loader import TreeLibrary
+    from bt_vla.yaml_lines import read_text
+
+    folder = Path(args.trees) if args.trees else trees_dir()
+    if args.to:
+        path = resolve_named(args.source, folder)
+        library = TreeLibrary(path.parent)
+        spec = library.get(path.stem)  # refused here, with file:line, if it is not a valid tree
+        names = [spec.name] + [n for n in _called_trees(library, spec.name) if n != spec.name]
+        trees = [yaml.safe_load(library.path_of(n).read_text(encoding="utf-8")) for n in names]
+        text = to_xml(trees, main=spec.name)
+        if args.out:
+            check_output_path(Path(args.out), "--out")
+            _write_text(Path(args.out), text, "--out")
+        else:
+            sys.stdout.write(text)
+        return 0
+    try:
+        text = read_text(Path(args.source))
+    except ValueError as exc:
+        raise BtVlaError(str(exc)) from exc
+    converted = import_trees(text, args.source, folder)
+    out = Path(args.out) if args.out else None
+    if out is not None and (out.is_dir() or len(converted) > 1):
+        if not out.is_dir():
+            raise BtVlaError(f"{out}: {len(converted)} trees need --out to be an existing folder")
+        for name, body in converted.items():
+            _write_text(out / f"{name}.yaml", body, "--out")
+    elif out is not None:
+        check_output_path(out, "--out")
+        _write_text(out, next(iter(converted.values())), "--out")
+    else:
+        sys.stdout.write("\n---\n".join(converted.values()))
+    return 0
+
+
+def _called_trees(library, name: str, seen: list[str] | None = None) -> list[str]:
+    """``name`` and every tree it calls through subtree nodes, each once, callers first."""
+    seen = seen if seen is not None else []
+    if name in seen:
+        return seen
+    seen.append(name)
+    for call in library.get(name).subtrees:
+        _called_trees(library, call[0], seen)
+    return seen
 
 
 def _schema(args: argparse.Namespace) -> int:
