@@ -195,6 +195,21 @@ def _parser() -> argparse.ArgumentParser:
     conv.add_argument("--trees", metavar="DIR", help="folder of trees the subtrees come from (default: bundled)")
     conv.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
+    exp = sub.add_parser(
+        "export",
+        help="write a decision record as a ROS 2 bag (MCAP) for Foxglove or ros2 bag play",
+        description="Write RECORD's instruction, decision record, planned JointTrajectory and JointState samples "
+        "of the planned motion as a rosbag2 folder with MCAP storage (pip install 'bt-vla[ros]').",
+        epilog='example:\n  bt-vla run "bring me the red cup" --scene tiago_far --json > record.json\n'
+        "  bt-vla export record.json --bag bring   # bring/metadata.yaml and bring/bring.mcap",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    exp.add_argument("record", help="a decision record JSON file, or - for stdin")
+    exp.add_argument("--bag", required=True, metavar="FOLDER", help="a new folder for the bag (out or out.mcap)")
+    exp.add_argument("--scene", help="the scene the record was made in (default: the bundled scene it names)")
+    exp.add_argument("--robot", help="robot config (default: the record's robot)")
+    exp.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
     sch = sub.add_parser(
         "schema",
         help="print the JSON Schema of tree, scene or robot files (for YAML editors)",
@@ -285,6 +300,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "gen": _gen,
             "schema": _schema,
             "convert": _convert,
+            "export": _export,
         }
         return commands[args.command](args)
     except BtVlaError as exc:
@@ -492,13 +508,46 @@ def _read_record(path: str) -> dict:
 
 
 def _play(args: argparse.Namespace) -> int:
-    from bt_vla.robot import load_robot
-    from bt_vla.scene import load_scene
-
     if not _watching(args):
         raise BtVlaError("play: nothing to do; give --html FILE, --screenshot PNG, --view or --meshcat-url ZMQ_URL")
     _check_robot_option(args)
     _check_playback_options(args)
+    record, scene, robot = _record_in_scene(args)
+    try:
+        _watch(args, record, scene, robot)
+    except BtVlaError as exc:
+        raise type(exc)(f"{args.record}: {exc}") from exc
+    return 0
+
+
+def _export(args: argparse.Namespace) -> int:
+    from bt_vla.bag_export import bag_folder, write_bag
+    from bt_vla.playback.timeline import build_timeline
+    from bt_vla.ros_messages import planned_trajectory
+
+    _check_robot_option(args)
+    folder = bag_folder(Path(args.bag))
+    if folder.exists() or not folder.parent.is_dir():
+        raise BtVlaError(f"{folder}: --bag needs a new folder name in an existing folder")
+    record, scene, robot = _record_in_scene(args)
+    try:
+        trajectory = planned_trajectory(build_timeline(record, robot, scene), robot)
+        mcap = write_bag(Path(args.bag), record, trajectory)
+    except BtVlaError as exc:
+        raise type(exc)(f"{args.record}: {exc}") from exc
+    print(
+        f"bt-vla: bag written to {folder}/ ({mcap.name}, metadata.yaml): {len(trajectory.points)} joint states over "
+        f"{trajectory.points[-1].time_from_start_s:.1f} s, the planned trajectory, the instruction and the record",
+        file=sys.stderr,
+    )
+    return 0
+
+
+def _record_in_scene(args: argparse.Namespace):
+    """The record of ``args.record``, its scene (``--scene`` or the bundled one it names) and robot."""
+    from bt_vla.robot import load_robot
+    from bt_vla.scene import load_scene
+
     record = _read_record(args.record)
     if args.scene:
         scene_path = _scene_path(args.scene)
@@ -520,11 +569,7 @@ def _play(args: argparse.Namespace) -> int:
     except BtVlaError as exc:
         hint = "" if args.robot else " (the record's robot; give its config with --robot FILE)"
         raise type(exc)(f"{exc}{hint}") from exc
-    try:
-        _watch(args, record, scene, robot)
-    except BtVlaError as exc:
-        raise type(exc)(f"{args.record}: {exc}") from exc
-    return 0
+    return record, scene, robot
 
 
 def _eval(args: argparse.Namespace) -> int:
