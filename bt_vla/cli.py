@@ -210,6 +210,17 @@ def _parser() -> argparse.ArgumentParser:
     exp.add_argument("--robot", help="robot config (default: the record's robot)")
     exp.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
+    ros = sub.add_parser(
+        "ros2",
+        help="run the decision engine as a ROS 2 node (needs a sourced ROS 2 with rclpy)",
+        description="A ROS 2 node: subscribes instruction (std_msgs/String), scene (std_msgs/String, JSON) and "
+        "joint_states (sensor_msgs/JointState); publishes decision (the record as JSON) and planned_trajectory "
+        "(trajectory_msgs/JointTrajectory). Parameters: robot, rules_dir, trees_dir. Extra arguments go to ROS "
+        "(e.g. --ros-args -p robot:=ur5 -r instruction:=/speech/text).",
+    )
+    ros.add_argument("ros_args", nargs=argparse.REMAINDER, help="arguments for ROS (--ros-args ...)")
+    ros.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
     sch = sub.add_parser(
         "schema",
         help="print the JSON Schema of tree, scene or robot files (for YAML editors)",
@@ -301,6 +312,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "schema": _schema,
             "convert": _convert,
             "export": _export,
+            "ros2": _ros2,
         }
         return commands[args.command](args)
     except BtVlaError as exc:
@@ -676,6 +688,12 @@ def _called_trees(library, name: str, seen: list[str] | None = None) -> list[str
     for call in library.get(name).subtrees:
         _called_trees(library, call[0], seen)
     return seen
+
+
+def _ros2(args: argparse.Namespace) -> int:
+    from bt_vla.ros2 import main as ros_main
+
+    return ros_main(["bt-vla", *args.ros_args])
 
 
 def _schema(args: argparse.Namespace) -> int:
