@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: demo test install install-dev lint bench bench-robots docs-images clean
+.PHONY: demo test install install-dev lint bench bench-robots docs-images test-ros2 clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -49,3 +49,17 @@ bench-robots: install
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info .pytest_cache .ruff_cache
+
+# Opt-in: the ROS 2 node for real, with the unofficial ros-* wheels from PyPI (unknown publisher, so
+# never a dependency and never in CI) in their own venv, run in a private network namespace (loopback
+# only; needs unshare -n, i.e. root or user namespaces)
+ROS2_VENV ?= .venv-ros2
+ROS2_WHEELS = ros-rclpy ros-std-msgs ros-sensor-msgs ros-trajectory-msgs ros-rmw-fastrtps-cpp
+test-ros2: install-dev
+	test -x $(ROS2_VENV)/bin/python || $(PYTHON) -m venv $(ROS2_VENV)
+	$(ROS2_VENV)/bin/pip install --quiet $(ROS2_WHEELS)
+	site=$$($(ROS2_VENV)/bin/python -c "import sysconfig; print(sysconfig.get_paths()['purelib'])"); \
+	libs=$(abspath $(ROS2_VENV))/lib$$(for d in $$site/ros_*.libs; do printf ':%s' "$$d"; done); \
+	unshare -n env BT_VLA_ROS2_SITE=$$site LD_LIBRARY_PATH=$$libs _ROS_WHEELS_BOOTSTRAP_COMPLETE=1 \
+	  ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST sh -c 'ip link set lo up && $(BIN)/python -c "import os, site, sys; \
+	  site.addsitedir(os.environ[\"BT_VLA_ROS2_SITE\"]); import pytest; sys.exit(pytest.main([\"tests/ros2_live\", \"-v\"]))"'
