@@ -23,8 +23,10 @@ def _validator(kind: str) -> jsonschema.Draft202012Validator:
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_the_committed_schema_files_are_current(kind):
+    # a fresh process: other tests register extra node types in this one's registry
+    proc = run_cli("schema", kind)
     committed = json.loads((ROOT / "schemas" / f"{kind}.schema.json").read_text())
-    assert committed == schema(kind), f"regenerate: bt-vla schema {kind} --out schemas/{kind}.schema.json"
+    assert committed == json.loads(proc.stdout), f"regenerate: bt-vla schema {kind} --out schemas/{kind}.schema.json"
 
 
 @pytest.mark.parametrize("kind", KINDS)
