@@ -15,7 +15,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from bt_vla.corpus import load_cases, run_cases, summarize  # noqa: E402
+from bt_vla.evaluate import evaluate, report  # noqa: E402
+from bt_vla.suite import load_suite  # noqa: E402
 
 
 def main() -> int:
@@ -23,23 +24,24 @@ def main() -> int:
     parser.add_argument("--corpus", default=str(ROOT / "tests" / "corpus"))
     parser.add_argument("--failures", action="store_true", help="list every case that failed")
     args = parser.parse_args()
-    cases = load_cases(args.corpus)
+    cases = load_suite(args.corpus)
     start = time.perf_counter()
-    results = run_cases(cases)
+    outcomes = evaluate(cases, workers=1)
     seconds = time.perf_counter() - start
-    summary = summarize(results)
+    result = report(outcomes)
+    overall = result["overall"]
     print(
-        f"{summary['cases']} cases in {seconds:.1f} s: accuracy {summary['accuracy']:.1%}, "
-        f"over-ask {summary['over_ask']:.1%}, overstep {summary['overstep']:.1%}"
+        f"{overall['cases']} cases in {seconds:.1f} s: accuracy {overall['accuracy']:.1%}, "
+        f"over-ask {overall['over_ask']:.1%}, overstep {overall['overstep']:.1%}"
     )
     print(f"{'tag':<16} {'cases':>5} {'accuracy':>9}")
-    for tag, accuracy in summary["per_tag"].items():
-        print(f"{tag:<16} {summary['tag_counts'][tag]:>5} {accuracy:>9.1%}")
+    for tag, scores in result["per_tag"].items():
+        print(f"{tag:<16} {scores['cases']:>5} {scores['accuracy']:>9.1%}")
     if args.failures:
-        for r in results:
-            if not r.ok:
-                print(f"FAIL {r.scene}: {r.text!r}: {r.why}")
-    return 0 if summary["accuracy"] == 1.0 else 1
+        for o in outcomes:
+            if not o["ok"]:
+                print(f"FAIL {o['id']}: {o.get('why') or o.get('error')}")
+    return 0 if overall["accuracy"] == 1.0 else 1
 
 
 if __name__ == "__main__":
