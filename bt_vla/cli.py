@@ -134,9 +134,7 @@ def _parser() -> argparse.ArgumentParser:
         "  bt-vla play record.json --html plan.html\n  bt-vla play record.json --view",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    play.add_argument("record", help="a decision record JSON file, or - for stdin")
-    play.add_argument("--scene", help="the scene the record was made in (default: the bundled scene it names)")
-    play.add_argument("--robot", help="robot config (default: the record's robot)")
+    _record_options(play)
     _playback_options(play)
     play.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
@@ -204,10 +202,8 @@ def _parser() -> argparse.ArgumentParser:
         "  bt-vla export record.json --bag bring   # bring/metadata.yaml and bring/bring.mcap",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    exp.add_argument("record", help="a decision record JSON file, or - for stdin")
+    _record_options(exp)
     exp.add_argument("--bag", required=True, metavar="FOLDER", help="a new folder for the bag (out or out.mcap)")
-    exp.add_argument("--scene", help="the scene the record was made in (default: the bundled scene it names)")
-    exp.add_argument("--robot", help="robot config (default: the record's robot)")
     exp.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
     ros = sub.add_parser(
@@ -234,6 +230,13 @@ def _parser() -> argparse.ArgumentParser:
     nodes = sub.add_parser("nodes", help="list the node types trees may use, with their parameters")
     nodes.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
     return p
+
+
+def _record_options(parser: argparse.ArgumentParser) -> None:
+    """A saved record and where it was made: shared by play and export."""
+    parser.add_argument("record", help="a decision record JSON file (bt-vla run --json), or - for stdin")
+    parser.add_argument("--scene", help="the scene the record was made in (default: the bundled scene it names)")
+    parser.add_argument("--robot", help="robot config (default: the record's robot)")
 
 
 def _playback_options(parser: argparse.ArgumentParser) -> None:

@@ -19,6 +19,16 @@ _VEC3 = {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems"
 _WORDS = {"type": "array", "items": {"type": "string", "minLength": 1}}
 
 
+def _document(kind: str, title: str, description: str) -> dict[str, Any]:
+    return {
+        "$schema": DRAFT,
+        "$id": f"https://bt-vla.dev/schemas/{kind}.json",
+        "title": title,
+        "description": description,
+        "type": "object",
+    }
+
+
 def schema(kind: str) -> dict[str, Any]:
     builders = {"tree": tree_schema, "scene": scene_schema, "robot": robot_schema}
     if kind not in builders:
@@ -91,12 +101,11 @@ def tree_schema() -> dict[str, Any]:
     }
     defs = {f"node_{k}": v for k, v in nodes.items()}
     defs["node"] = {"oneOf": [{"$ref": f"#/$defs/node_{k}"} for k in nodes]}
-    return {
-        "$schema": DRAFT,
-        "$id": "https://bt-vla.dev/schemas/tree.json",
-        "title": "bt_vla behaviour tree",
-        "description": "One task per file under trees/ (see README 'Behaviour trees in YAML').",
-        "type": "object",
+    return _document(
+        "tree",
+        "bt_vla behaviour tree",
+        "One task per file under trees/ (see README 'Behaviour trees in YAML').",
+    ) | {
         "properties": {
             "name": {"type": "string"},
             "doc": {"type": "string"},
@@ -135,12 +144,11 @@ def scene_schema() -> dict[str, Any]:
         "required": ["id", "class", "position", "size", "confidence"],
         "additionalProperties": False,
     }
-    return {
-        "$schema": DRAFT,
-        "$id": "https://bt-vla.dev/schemas/scene.json",
-        "title": "bt_vla scene",
-        "description": "What perception saw (DESIGN.md scene format).",
-        "type": "object",
+    return _document(
+        "scene",
+        "bt_vla scene",
+        "What perception saw (DESIGN.md scene format).",
+    ) | {
         "properties": {
             "scene": {"type": "string"},
             "robot": {
@@ -207,12 +215,11 @@ def robot_schema() -> dict[str, Any]:
         | {"approaches": {"type": "integer", "minimum": 1}},
         "additionalProperties": False,
     }
-    return {
-        "$schema": DRAFT,
-        "$id": "https://bt-vla.dev/schemas/robot.json",
-        "title": "bt_vla robot config",
-        "description": "robots/<name>.yaml: which example-robot-data model, its arms, grippers and base.",
-        "type": "object",
+    return _document(
+        "robot",
+        "bt_vla robot config",
+        "robots/<name>.yaml: which example-robot-data model, its arms, grippers and base.",
+    ) | {
         "properties": {
             "name": {"type": "string"},
             "doc": {"type": "string"},
