@@ -158,7 +158,35 @@ def _parser() -> argparse.ArgumentParser:
     ev.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
     ev.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
     ev.add_argument("--failures", type=int, default=10, metavar="N", help="list the first N failed cases (default 10)")
+    ev.add_argument(
+        "--calibration",
+        action="store_true",
+        help="add the expected calibration error of the stated confidence and a reliability table (and plot)",
+    )
+    ev.add_argument("--plot", metavar="PNG", help="with --calibration, write the reliability diagram as PNG")
     ev.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
+    cal = sub.add_parser(
+        "calibrate",
+        help="fit the ask/act threshold on a labelled suite (split conformal) and write a --rules overlay",
+        description="Run SUITE, fit the grounding threshold by split conformal prediction on a calibration split "
+        "so that on held-out cases the robot acts correctly at least --target-success of the time while asking "
+        "as little as possible, print coverage, help rate and exact-set rate on the test split, and write a "
+        "rule-base overlay (--out FOLDER, then --rules FOLDER).",
+        epilog="example:\n  bt-vla gen --n 4000 --seed 3 --out suite.jsonl\n"
+        "  bt-vla calibrate suite.jsonl --target-success 0.95 --out calibrated/\n"
+        '  bt-vla run "pick up the red cup" --scene kitchen --rules calibrated/',
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    cal.add_argument("suite", help="a labelled suite (bt-vla gen output, or hand-written)")
+    cal.add_argument("--target-success", type=float, default=0.95, metavar="P", help="coverage to certify (0.95)")
+    cal.add_argument("--out", required=True, metavar="FOLDER", help="folder for the overlay (FOLDER/thresholds.yaml)")
+    cal.add_argument("--calibration-fraction", type=float, default=0.5, metavar="F", help="share used to fit (0.5)")
+    cal.add_argument("--seed", type=int, default=0, help="seed of the calibration/test split")
+    cal.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: all cores)")
+    cal.add_argument("--rules", metavar="DIR", help="the rule base to calibrate (default: the bundled one)")
+    cal.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
+    cal.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
     gen = sub.add_parser(
         "gen",
@@ -312,6 +340,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "play": _play,
             "eval": _eval,
             "gen": _gen,
+            "calibrate": _calibrate,
             "schema": _schema,
             "convert": _convert,
             "export": _export,
@@ -595,7 +624,7 @@ def _eval(args: argparse.Namespace) -> int:
     from bt_vla.progress import Progress
     from bt_vla.suite import load_suite
 
-    for option, value in (("--out", args.out), ("--html", args.html)):
+    for option, value in (("--out", args.out), ("--html", args.html), ("--plot", args.plot)):
         if value:
             check_output_path(Path(value), option)
     if args.workers is not None and args.workers < 1:
@@ -611,14 +640,77 @@ def _eval(args: argparse.Namespace) -> int:
     outcomes = evaluate(cases, workers=args.workers, scheduler=args.scheduler, options=options, progress=Progress())
     seconds = time.perf_counter() - started
     result = report(outcomes, seconds)
+    if args.calibration or args.plot:
+        from bt_vla.calibration import reliability
+
+        result["calibration"] = reliability(outcomes)
     count = args.workers or os.cpu_count() or 1
     how = f"Dask at {args.scheduler}" if args.scheduler else f"{count} worker{'s' if count > 1 else ''}"
     print(f"{len(outcomes)} cases in {seconds:.1f} s ({len(outcomes) / seconds:.0f} decisions/s, {how})")
     print(format_scores(result, failures=args.failures))
+    if "calibration" in result:
+        _print_reliability(result["calibration"])
+    if args.plot:
+        from bt_vla.calibration import reliability_png
+
+        try:
+            Path(args.plot).write_bytes(reliability_png(result["calibration"]))
+        except OSError as exc:
+            raise BtVlaError(f"{args.plot}: --plot: cannot write it: {exc.strerror or exc}") from exc
+        print(f"bt-vla: plot written to {args.plot}", file=sys.stderr)
     if args.out:
         _write_text(Path(args.out), json.dumps(result, indent=1) + "\n", "--out")
     if args.html:
         _write_text(Path(args.html), eval_html(result, f"bt_vla eval: {args.suite}"), "--html")
+    return 0
+
+
+def _print_reliability(rel: dict) -> None:
+    ece = "-" if rel["ece"] is None else f"{rel['ece']:.3f}"
+    print(f"\ncalibration of the stated confidence: ECE {ece} over {rel['cases']} cases")
+    print(f"  {'confidence':>12} {'cases':>6} {'mean stated':>12} {'accuracy':>9}")
+    for row in rel["bins"]:
+        lo, hi = row["bin"]
+        print(f"  {lo:>5.1f}-{hi:<6.1f} {row['cases']:>6} {row['confidence']:>12.3f} {row['accuracy']:>9.1%}")
+
+
+def _calibrate(args: argparse.Namespace) -> int:
+    from bt_vla.calibration import calibrate, points, write_overlay
+    from bt_vla.engine import Engine
+    from bt_vla.evaluate import EngineOptions, evaluate
+    from bt_vla.progress import Progress
+    from bt_vla.suite import load_suite
+
+    if not 0.0 < args.target_success < 1.0:
+        raise BtVlaError(f"--target-success: must be between 0 and 1, got {args.target_success}")
+    if not 0.0 < args.calibration_fraction < 1.0:
+        raise BtVlaError(f"--calibration-fraction: must be between 0 and 1, got {args.calibration_fraction}")
+    out = Path(args.out)
+    if out.suffix in (".yaml", ".yml"):
+        raise BtVlaError(f"{out}: --out takes a folder: the overlay is FOLDER/thresholds.yaml, used as --rules FOLDER")
+    if not out.parent.is_dir() or (out.exists() and not out.is_dir()):
+        raise BtVlaError(f"{out}: --out needs a folder in an existing folder")
+    cases = load_suite(args.suite)
+    Engine(rules_dir=args.rules, trees_dir=args.trees)  # bad rules: refused before any work
+    options = EngineOptions(rules_dir=args.rules, trees_dir=args.trees)
+    outcomes = evaluate(cases, workers=args.workers, options=options, progress=Progress())
+    labelled = points(cases, outcomes)
+    result = calibrate(
+        labelled, {o["id"]: o for o in outcomes}, args.target_success, args.calibration_fraction, args.seed
+    )
+    path = write_overlay(out, result, args.suite)
+    print(
+        f"{len(labelled)} of {len(cases)} cases have a definite reference and a labelled answer: "
+        f"{result.calibration_cases} to fit, {result.test_cases} held out"
+    )
+    print(f"threshold {result.threshold:.4f} (score = fit x detection confidence), target {result.target:.1%}")
+    print(f"{'on the held-out cases':<24} {'coverage':>9} {'help rate':>10} {'exact set':>10} {'acts right':>11}")
+    for name, r in (("calibrated", result.to_dict()), ("before (rule base)", result.before)):
+        print(
+            f"{name:<24} {r['coverage']:>9.1%} {r['help_rate']:>10.1%} {r['exact_set_rate']:>10.1%}"
+            f" {r['act_correct_rate']:>11.1%}"
+        )
+    print(f"bt-vla: overlay written to {path}; use it with --rules {out}", file=sys.stderr)
     return 0
 
 

@@ -72,6 +72,21 @@ def eval_html(result: dict[str, Any], title: str) -> str:
         ],
     )
     more = f"<p>and {len(wrong) - 500} more (all in --out).</p>" if len(wrong) > 500 else ""
+    calibration = ""
+    if result.get("calibration"):
+        from bt_vla.calibration import png_data_uri, reliability_png
+
+        rel = result["calibration"]
+        rows_cal = [
+            [f"{r['bin'][0]:.1f}-{r['bin'][1]:.1f}", str(r["cases"]), f"{r['confidence']:.3f}", f"{r['accuracy']:.1%}"]
+            for r in rel["bins"]
+        ]
+        ece = "-" if rel["ece"] is None else f"{rel['ece']:.3f}"
+        calibration = (
+            f"<section id='calibration'><h2>Calibration (ECE {ece})</h2>"
+            f"<img alt='reliability diagram' src='{png_data_uri(reliability_png(rel))}'>"
+            f"{html_table(['stated confidence', 'cases', 'mean stated', 'accuracy'], rows_cal)}</section>"
+        )
     speed = ""
     if result.get("seconds") is not None:
         rate = result["decisions_per_second"] or 0.0
@@ -80,6 +95,7 @@ def eval_html(result: dict[str, Any], title: str) -> str:
         f"<!doctype html><html lang='en'><head><meta charset='utf-8'><title>{esc(title)}</title>"
         f"<style>{STYLE}</style></head><body><h1>{esc(title)}</h1>{speed}"
         f"<section id='scores'><h2>Scores</h2>{html_table(HEADERS, rows)}</section>"
+        f"{calibration}"
         f"<section id='failures'><h2>Cases that did not go as labelled ({len(wrong)})</h2>{failures}{more}</section>"
         "</body></html>\n"
     )

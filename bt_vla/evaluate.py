@@ -111,6 +111,7 @@ def run_case(case: dict[str, Any], options: EngineOptions = EngineOptions()) -> 
         decision=record.decision,
         outcome=record.outcome,
         targets=list(record.targets),
+        candidates=list(record.candidates),
         destination=record.destination,
         target_ok=target_ok,
         destination_ok=destination_ok,
@@ -119,8 +120,23 @@ def run_case(case: dict[str, Any], options: EngineOptions = EngineOptions()) -> 
         ok=not problems,
         why="; ".join(problems),
         latency_ms=latency,
+        confidence=record.confidence.get("overall"),
+        scored=_scored(record.grounding, scene),
     )
     return out
+
+
+def _scored(grounding: list[dict[str, Any]], scene: Any) -> list[list[Any]] | None:
+    """[id, fit x detection confidence] of every candidate of the first definite reference (what
+    ``bt-vla calibrate`` fits its threshold on), or None when the instruction has none."""
+    entry = next((g for g in grounding if g.get("definite")), None)
+    if entry is None:
+        return None
+    known = set(scene.ids)
+    return [
+        [c["id"], float(c["score"]) * (scene.get(c["id"]).confidence if c["id"] in known else 1.0)]
+        for c in entry["candidates"]
+    ]
 
 
 def run_chunk(cases: list[dict[str, Any]], options: EngineOptions = EngineOptions()) -> list[dict[str, Any]]:

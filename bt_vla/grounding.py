@@ -50,13 +50,26 @@ class Grounding:
     def ids(self) -> tuple[str, ...]:
         return self.chosen_all or ((self.chosen,) if self.chosen else ())
 
+    @property
+    def definite(self) -> bool:
+        """A definite reference to one object ("the red cup"): what calibrated grounding decides."""
+        r = self.reference
+        return not (r.indefinite or r.plural or r.ordinal or r.superlative)
+
     def to_dict(self) -> dict[str, object]:
         return {
             "reference": self.reference.text,
+            "definite": self.definite,
             "status": self.status,
             "chosen": list(self.chosen_all) if self.chosen_all else self.chosen,
             "candidates": [c.to_dict() for c in self.candidates],
         }
+
+
+def conformal_score(candidate: Candidate, objects: dict[str, SceneObject]) -> float:
+    """What calibration ranks: how well a candidate fits the words, times how sure perception is of it."""
+    obj = objects.get(candidate.object_id)
+    return candidate.score * (obj.confidence if obj is not None else 1.0)
 
 
 class Grounder:
@@ -109,6 +122,8 @@ class Grounder:
         if ref.indefinite:
             # any fitting object will do: prefer the best fit, then the most confidently perceived
             return Grounding(ref, "unique", best.object_id, tuple(fitting), (), best.score)
+        if self.t.conformal_threshold is not None:
+            return self._conformal(ref, fitting, objects, self.t.conformal_threshold)
         tied = tuple(
             sorted(
                 (c.object_id for c in fitting if c.score >= self.t.ambiguity_ratio * best.score),
@@ -125,6 +140,22 @@ class Grounder:
             )
         margin = 1.0 - 0.5 * (runner_up / best.score) ** 2
         return Grounding(ref, "unique", best.object_id, tuple(fitting), (), best.score * margin)
+
+    def _conformal(
+        self, ref: Reference, fitting: list[Candidate], objects: dict[str, SceneObject], threshold: float
+    ) -> Grounding:
+        """The calibrated rule: the prediction set is every candidate whose fit times detection confidence
+        clears the threshold. One member: act on it; several: ask which; none: too unsure to act, so the
+        grounding confidence is 0 and the low-confidence question is asked."""
+        members = sorted(
+            (c for c in fitting if conformal_score(c, objects) >= threshold),
+            key=lambda c: (-objects[c.object_id].position[1], objects[c.object_id].position[0], c.object_id),
+        )
+        if len(members) > 1:
+            return Grounding(ref, "ambiguous", None, tuple(fitting), tuple(c.object_id for c in members), 0.5)
+        if not members:
+            return Grounding(ref, "unique", fitting[0].object_id, tuple(fitting), (), 0.0)
+        return Grounding(ref, "unique", members[0].object_id, tuple(fitting), (), conformal_score(members[0], objects))
 
     # -- which of several ----------------------------------------------------------------------
     def _extreme(self, ref: Reference, fitting: list[Candidate], objects: dict[str, SceneObject], scene: Scene):

@@ -100,6 +100,9 @@ class Thresholds:
     ambiguity_ratio: float
     min_score: float
     noun_scores: dict[str, float]
+    # set by bt-vla calibrate: a definite reference acts only when exactly one candidate's score times its
+    # detection confidence clears it (split conformal prediction); None: the ambiguity_ratio rule
+    conformal_threshold: float | None = None
 
     def level(self, overall: float) -> str:
         if overall >= self.high:
@@ -218,6 +221,7 @@ _SCHEMA: dict[str, Any] = {
         "grounding": {
             "ambiguity_ratio": 0,
             "min_score": 0,
+            "conformal_threshold": 0,
             "noun_scores": {"class": 0, "alias": 0, "category": 0, "generic": 0},
         },
     },
@@ -538,6 +542,11 @@ def _thresholds(d: dict) -> Thresholds:
         ambiguity_ratio=_num(grounding, "ambiguity_ratio", 0.0, 1.0, above=True),
         min_score=_num(grounding, "min_score", 0.0, 1.0),
         noun_scores={k: _num(noun_scores, k, 0.0, 1.0) for k in ("class", "alias", "category", "generic")},
+        conformal_threshold=(
+            _num(grounding, "conformal_threshold", 0.0, 1.0)
+            if grounding.get("conformal_threshold") is not None
+            else None
+        ),
     )
 
 
