@@ -5,10 +5,10 @@ Calibration follows KnowNo (Ren et al., 2023): each candidate of a definite refe
 well it fits the words times how sure perception is of it); on a labelled calibration split the
 nonconformity of a case is 1 minus the best score among the candidates its label accepts; the threshold is
 1 minus the ceil((n + 1)(1 - alpha)) / n quantile of those, with alpha = 1 - target. At run time the
-prediction set is every candidate scoring at least the threshold: one member, act on it; several, ask
-which; none, ask. On exchangeable data the set holds an acceptable candidate with probability at least the
-target, so acting on a one-member set is right at least that often, while the robot asks only when the set
-is not a single object.
+prediction set is every candidate scoring at least the threshold: several members, ask which; one, act on
+it; none, act on the best candidate as before. On exchangeable data the set holds an acceptable candidate
+with probability at least the target, and the robot asks only when the set has more than one member: a
+higher target gives a lower threshold, larger sets and more questions.
 """
 
 from __future__ import annotations
@@ -40,9 +40,9 @@ class Calibration:
     calibration_cases: int
     test_cases: int
     coverage: float  # test cases whose set holds an acceptable candidate
-    help_rate: float  # test cases whose set is not exactly one object: the robot asks
+    help_rate: float  # test cases whose set has several members: the robot asks
     exact_set_rate: float  # test cases whose set is exactly the acceptable candidates
-    act_correct_rate: float  # of the test cases it acts on (one-member set), how many are right
+    act_correct_rate: float  # of the test cases it acts on (one member, or none: the best), how many are right
     before: dict[str, float]  # the same rates under the uncalibrated rule base's decisions
 
     def to_dict(self) -> dict[str, Any]:
@@ -99,14 +99,25 @@ def prediction_set(point: Point, threshold: float) -> set[str]:
     return {i for i, s in point.scores.items() if s >= threshold - 1e-12}
 
 
+def _acts_on(point: Point, members: set[str]) -> str | None:
+    """What the robot acts on for this set: its one member, the best candidate for an empty set, or
+    nothing (it asks) when the set has several members."""
+    if len(members) > 1:
+        return None
+    if members:
+        return next(iter(members))
+    return max(point.scores, key=lambda i: (point.scores[i], i)) if point.scores else None
+
+
 def rates(test: list[Point], sets: list[set[str]]) -> dict[str, float]:
     n = max(1, len(test))
-    acted = [(p, s) for p, s in zip(test, sets, strict=True) if len(s) == 1]
+    pairs = list(zip(test, sets, strict=True))
+    acted = [(p, _acts_on(p, s)) for p, s in pairs if len(s) <= 1 and p.scores]
     return {
-        "coverage": sum(bool(s & p.acceptable) for p, s in zip(test, sets, strict=True)) / n,
-        "help_rate": sum(len(s) != 1 for s in sets) / n,
-        "exact_set_rate": sum(s == set(p.acceptable) for p, s in zip(test, sets, strict=True)) / n,
-        "act_correct_rate": (sum(bool(s & p.acceptable) for p, s in acted) / len(acted)) if acted else 0.0,
+        "coverage": sum(bool(s & p.acceptable) for p, s in pairs) / n,
+        "help_rate": sum(len(s) > 1 for s in sets) / n,
+        "exact_set_rate": sum(s == set(p.acceptable) for p, s in pairs) / n,
+        "act_correct_rate": (sum(a in p.acceptable for p, a in acted) / len(acted)) if acted else 0.0,
     }
 
 
@@ -119,9 +130,10 @@ def calibrate(
     threshold = fit_threshold(calibration, target)
     after = rates(test, [prediction_set(p, threshold) for p in test])
     before_sets = []
-    for p in test:  # what the uncalibrated rule base did: acted on its targets, or asked
+    for p in test:  # what the uncalibrated rule base did: acted on its target, or asked among candidates
         o = outcomes_by_id[p.id]
-        before_sets.append(set(o.get("targets") or []) if o.get("got") == "act" else set(o.get("candidates") or []))
+        acted = o.get("got") == "act" and o.get("targets")
+        before_sets.append(set(o["targets"][:1]) if acted else set(o.get("candidates") or []) or {"?", "??"})
     return Calibration(target, threshold, len(calibration), len(test), before=rates(test, before_sets), **after)
 
 

@@ -145,8 +145,8 @@ class Grounder:
         self, ref: Reference, fitting: list[Candidate], objects: dict[str, SceneObject], threshold: float
     ) -> Grounding:
         """The calibrated rule: the prediction set is every candidate whose fit times detection confidence
-        clears the threshold. One member: act on it; several: ask which; none: too unsure to act, so the
-        grounding confidence is 0 and the low-confidence question is asked."""
+        clears the threshold. Several members: ask which. One: act on it. None: act on the best fit, as
+        without calibration (the confidence thresholds still ask about a barely detected object)."""
         members = sorted(
             (c for c in fitting if conformal_score(c, objects) >= threshold),
             key=lambda c: (-objects[c.object_id].position[1], objects[c.object_id].position[0], c.object_id),
@@ -154,7 +154,7 @@ class Grounder:
         if len(members) > 1:
             return Grounding(ref, "ambiguous", None, tuple(fitting), tuple(c.object_id for c in members), 0.5)
         if not members:
-            return Grounding(ref, "unique", fitting[0].object_id, tuple(fitting), (), 0.0)
+            return Grounding(ref, "unique", fitting[0].object_id, tuple(fitting), (), fitting[0].score)
         return Grounding(ref, "unique", members[0].object_id, tuple(fitting), (), conformal_score(members[0], objects))
 
     # -- which of several ----------------------------------------------------------------------

@@ -47,8 +47,13 @@ def test_the_threshold_is_the_conformal_quantile():
     with pytest.raises(BtVlaError, match=r"cannot certify 99\.0%"):
         fit_threshold(pts, 0.99)
     assert prediction_set(Point("x", {"a": 0.9, "b": 0.85, "c": 0.2}, frozenset({"a"})), 0.82) == {"a", "b"}
-    r = rates([Point("x", {"a": 0.9}, frozenset({"a"})), Point("y", {"a": 0.5}, frozenset({"a"}))], [{"a"}, set()])
-    assert r == {"coverage": 0.5, "help_rate": 0.5, "exact_set_rate": 0.5, "act_correct_rate": 1.0}
+    two = Point("z", {"a": 0.9, "b": 0.9}, frozenset({"a", "b"}))
+    r = rates(
+        [Point("x", {"a": 0.9}, frozenset({"a"})), Point("y", {"a": 0.5, "b": 0.3}, frozenset({"b"})), two],
+        [{"a"}, set(), {"a", "b"}],
+    )
+    # x: acts right; y: empty set, acts on the best (a), wrong; z: two members, asks
+    assert r == {"coverage": 2 / 3, "help_rate": 1 / 3, "exact_set_rate": 2 / 3, "act_correct_rate": 0.5}
 
 
 @pytest.mark.parametrize("target", [0.9, 0.95])
@@ -58,7 +63,7 @@ def test_held_out_coverage_is_within_a_few_points_of_the_target(labelled, target
     for seed in (0, 1, 2):
         result = calibrate(pts, by_id, target, 0.5, seed)
         assert target - 0.04 <= result.coverage <= target + 0.05, (seed, result)
-        assert 0.0 < result.help_rate < 0.5 and result.act_correct_rate > 0.97
+        assert 0.0 < result.help_rate < 0.5 and result.act_correct_rate > 0.9
         assert result.before["coverage"] > 0.9  # what the uncalibrated rule base did, for comparison
 
 
@@ -69,18 +74,19 @@ def test_the_overlay_changes_decisions_through_rules(tmp_path, suite):
     assert "coverage" in proc.stdout and "help rate" in proc.stdout and "exact set" in proc.stdout
     threshold = yaml.safe_load((out / "thresholds.yaml").read_text())["grounding"]["conformal_threshold"]
     assert 0.5 < threshold < 1.0
-    scene = yaml.safe_load((SCENES / "kitchen.yaml").read_text())
-    for o in scene["objects"]:
-        if o["id"] == "red_cup":
-            o["confidence"] = round(threshold - 0.1, 3)  # detected, but below the calibrated threshold
+    # two red cups, one seen clearly and one barely above noise: the uncalibrated rule asks which (they fit
+    # the words equally); calibrated, only the clear one is in the prediction set, so it acts on that one
+    scene = yaml.safe_load((SCENES / "two_red_cups.yaml").read_text())
+    cups = [o for o in scene["objects"] if o.get("class") == "cup"]
+    cups[0]["confidence"], cups[1]["confidence"] = 0.97, round(threshold - 0.25, 3)
     path = tmp_path / "unsure.yaml"
     path.write_text(yaml.safe_dump(scene))
     default = json.loads(run_cli("run", "pick up the red cup", "--scene", str(path), "--json").stdout)
     calibrated = json.loads(
         run_cli("run", "pick up the red cup", "--scene", str(path), "--json", "--rules", str(out)).stdout
     )
-    assert default["decision"] == "simple_action"
-    assert calibrated["decision"] == "request_clarification"
+    assert default["decision"] == "request_clarification"
+    assert calibrated["decision"] == "simple_action" and calibrated["targets"] == [cups[0]["id"]]
     # and two equally good cups still make a question, now because both are in the prediction set
     both = json.loads(run_cli("run", "pick up the cup", "--scene", "kitchen", "--json", "--rules", str(out)).stdout)
     assert both["decision"] == "request_clarification" and sorted(both["candidates"]) == ["blue_cup", "red_cup"]
