@@ -73,6 +73,7 @@ def _parser() -> argparse.ArgumentParser:
         help="write a one-page HTML report of the decision (trees drawn if dot is installed)",
     )
     _playback_options(run)
+    _policy_options(run)
     run.add_argument("--trace", action="store_true", help="add the tick-by-tick trace to the summary")
     run.add_argument("--debug", action="store_true", help="show Python tracebacks for internal errors")
 
@@ -260,6 +261,46 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _policy_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("who proposes (see README 'Proposers and policies')")
+    group.add_argument(
+        "--policy",
+        choices=("rules", "proposer", "hybrid"),
+        default="rules",
+        help="rules: the parser (default); proposer: the proposer; hybrid: the proposer only when the rules "
+        "cannot parse or ground the instruction. Every proposal is checked like an instruction.",
+    )
+    group.add_argument("--proposer", choices=("openai-compatible",), help="the proposer plug-in to use")
+    group.add_argument("--proposer-url", metavar="URL", help="OpenAI-compatible endpoint (http://127.0.0.1:8080/v1)")
+    group.add_argument("--proposer-model", metavar="NAME", help="the model name the endpoint serves")
+    group.add_argument(
+        "--proposer-timeout", type=float, default=10.0, metavar="S", help="seconds to wait for a proposal (10)"
+    )
+
+
+def _proposer(args: argparse.Namespace, engine):
+    """The proposer the options name (checked before any decision), or None for --policy rules."""
+    if args.policy == "rules":
+        if args.proposer:
+            raise BtVlaError("--proposer: only with --policy proposer or hybrid")
+        return None
+    if not args.proposer:
+        raise BtVlaError(f"--policy {args.policy}: needs --proposer (openai-compatible)")
+    if not (0 < args.proposer_timeout <= 600):
+        raise BtVlaError(f"--proposer-timeout: must be between 0 and 600 seconds, got {args.proposer_timeout}")
+    from bt_vla.proposers.openai_compatible import OpenAICompatibleProposer
+
+    if not args.proposer_url:
+        raise BtVlaError("--proposer openai-compatible: needs --proposer-url (e.g. http://127.0.0.1:8080/v1)")
+    return OpenAICompatibleProposer(
+        args.proposer_url,
+        args.proposer_model or "",
+        tuple(engine.rules.tasks),
+        args.proposer_timeout,
+        os.environ.get("BT_VLA_PROPOSER_API_KEY", ""),
+    )
+
+
 def _record_options(parser: argparse.ArgumentParser) -> None:
     """A saved record and where it was made: shared by play and export."""
     parser.add_argument("record", help="a decision record JSON file (bt-vla run --json), or - for stdin")
@@ -391,7 +432,13 @@ def _run(args: argparse.Namespace) -> int:
     if report is not None:
         check_output_path(report, "--report")
     _check_playback_options(args)
-    record = engine.run(args.instruction, scene, events=events)
+    proposer = _proposer(args, engine)
+    if proposer is None:
+        record = engine.run(args.instruction, scene, events=events)
+    else:
+        from bt_vla.proposers import decide
+
+        record = decide(engine, args.instruction, scene, args.policy, proposer, events=events).record
     if log is not None:
         _append_log(log, record)
     if report is not None:

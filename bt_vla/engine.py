@@ -29,6 +29,7 @@ from bt_vla.kinematics import IKSolver
 from bt_vla.memory import Memory, Pending
 from bt_vla.parser import parse, scene_vocabulary
 from bt_vla.planning import GraspPlan
+from bt_vla.proposers import Proposal, parsed_from_proposal
 from bt_vla.record import DecisionRecord
 from bt_vla.resolve import Resolution, Resolver
 from bt_vla.resources import check_output_path
@@ -158,7 +159,12 @@ class Engine:
         return load_events(path, fixed_classes=self.rules.lexicon.fixed_classes)
 
     def run(
-        self, instruction: str, scene: Scene, memory: Memory | None = None, events: list[Event] | None = None
+        self,
+        instruction: str,
+        scene: Scene,
+        memory: Memory | None = None,
+        events: list[Event] | None = None,
+        proposal: Proposal | None = None,
     ) -> DecisionRecord:
         """Decide and run one instruction. With ``memory`` (a conversation), start from the state it
         remembers and update it; without, start from the scene as perceived. ``events`` happen to the
@@ -170,7 +176,10 @@ class Engine:
         t0 = time.perf_counter()
         if t0 - t_model > 1e-3:
             timing["model_load"] = (t0 - t_model) * 1e3
-        parsed = parse(instruction, self.rules, scene_vocabulary(scene.objects))
+        if proposal is None:
+            parsed = parse(instruction, self.rules, scene_vocabulary(scene.objects))
+        else:  # untrusted: its ids become references the resolver grounds, its task one the rules must know
+            parsed = parsed_from_proposal(instruction, proposal)
         t1 = time.perf_counter()
         timing["parse"] = (t1 - t0) * 1e3
 
@@ -198,6 +207,13 @@ class Engine:
                 f"the scene was made for {scene.robot_name}; {robot.name} stands where it stood, at its own height"
             )
         run = _Run(instruction, scene, robot, parsed, resolution, confidence, ctx, resolution.question, start)
+        if proposal is not None:
+            ctx.reasons.insert(
+                0,
+                f"proposed by {proposal.proposer}: {proposal.task} {list(proposal.targets)}"
+                + (f" -> {proposal.destination}" if proposal.destination else "")
+                + f" (its confidence {proposal.confidence:.2f}); checked like any instruction",
+            )
         if run.question is None and confidence.overall < self.rules.thresholds.low:
             run.question = _low_confidence_question(instruction, confidence, resolution, world)
             ctx.reasons.append(
@@ -221,6 +237,9 @@ class Engine:
         timing["tree"] = (t3 - t2) * 1e3
         timing["total"] = (t3 - t0) * 1e3
         record = self._record(run, timing)
+        if proposal is not None:
+            record.source = "proposer"
+            record.proposal = proposal.to_dict()
         if memory is not None:
             _remember(memory, run, record)
         return record

@@ -89,6 +89,12 @@ class Grounder:
         that can be picked, while "pick up the table" still grounds (and is then refused). ``recent`` are
         the objects just talked about: "the other cup" means one of the rest."""
         objects = objects if objects is not None else {o.id: o for o in scene.objects}
+        if ref.object_id is not None:  # named by a proposer: trusted only if the world has it
+            if ref.object_id in objects:
+                named = Candidate(ref.object_id, 1.0, "named by the proposer")
+                return Grounding(ref, "unique", ref.object_id, (named,), (), 1.0)
+            note = f"I can't see anything called {ref.object_id!r} here."
+            return Grounding(ref, "none", None, (), (), 0.0, note=note)
         pool = list(objects.values())
         scored = self.score_all(ref, pool)
         if prefer_movable:

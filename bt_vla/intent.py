@@ -41,6 +41,7 @@ class Reference:
     purpose: str | None = None  # "something to clean the table with" -> "clean" (see lexicon purposes)
     origin: bool = False  # "put it back": where the object stood before it was moved
     below: bool = False  # "put it down": on whatever is under it now
+    object_id: str | None = None  # a scene id a proposer named: grounded by id, nothing else
 
     @property
     def indefinite(self) -> bool:

@@ -53,6 +53,8 @@ class DecisionRecord:
     start: dict[str, Any] = field(default_factory=dict)  # where the plan starts: base pose and each arm's joints
     events: list[dict[str, Any]] = field(default_factory=list)  # world events during the run (--events)
     provenance: dict[str, Any] = field(default_factory=dict)  # sha256 of the rule, tree and robot files used
+    source: str = "rules"  # who proposed what to do: the rule-base parser, or a proposer (bt_vla.proposers)
+    proposal: dict[str, Any] | None = None  # the proposer's name and its proposal, as it came
     schema: str = SCHEMA
 
     def to_dict(self) -> dict[str, Any]:
