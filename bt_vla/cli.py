@@ -165,6 +165,7 @@ def _parser() -> argparse.ArgumentParser:
         help="add the expected calibration error of the stated confidence and a reliability table (and plot)",
     )
     ev.add_argument("--plot", metavar="PNG", help="with --calibration, write the reliability diagram as PNG")
+    _policy_options(ev)
     ev.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
     cal = sub.add_parser(
@@ -202,6 +203,13 @@ def _parser() -> argparse.ArgumentParser:
     gen.add_argument("--seed", type=int, default=0, help="the same seed gives the same suite (default 0)")
     gen.add_argument("--out", required=True, metavar="FILE", help="the suite to write (JSON lines)")
     gen.add_argument("--templates", metavar="FILE", help="scenario templates (default: the bundled ones)")
+    gen.add_argument(
+        "--paraphrase-share",
+        type=float,
+        default=0.0,
+        metavar="P",
+        help="share of cases phrased with words the shipped lexicon does not know (for training a proposer)",
+    )
     gen.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
     conv = sub.add_parser(
@@ -246,6 +254,22 @@ def _parser() -> argparse.ArgumentParser:
     ros.add_argument("ros_args", nargs=argparse.REMAINDER, help="arguments for ROS (--ros-args ...)")
     ros.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
+    tp = sub.add_parser(
+        "train-proposer",
+        help="train the learned proposer on a labelled suite (cases with an 'intent'; bt-vla gen writes them)",
+        description="Fit the learned proposer (bag of words -> task, noun, colour, destination; numpy) on SUITE "
+        "and save it; use it with --policy hybrid --proposer learned --proposer-model FILE.",
+        epilog="example:\n  bt-vla gen --n 3000 --seed 1 --paraphrase-share 0.5 --out train.jsonl\n"
+        "  bt-vla train-proposer train.jsonl --out model.npz\n"
+        '  bt-vla run "yoink the crimson beaker" --scene kitchen --policy hybrid --proposer learned '
+        "--proposer-model model.npz",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    tp.add_argument("suite", help="a labelled suite whose cases carry 'intent'")
+    tp.add_argument("--out", required=True, metavar="FILE.npz", help="where to save the model")
+    tp.add_argument("--epochs", type=int, default=300, help="gradient steps per head (300)")
+    tp.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
     sch = sub.add_parser(
         "schema",
         help="print the JSON Schema of tree, scene or robot files (for YAML editors)",
@@ -270,9 +294,11 @@ def _policy_options(parser: argparse.ArgumentParser) -> None:
         help="rules: the parser (default); proposer: the proposer; hybrid: the proposer only when the rules "
         "cannot parse or ground the instruction. Every proposal is checked like an instruction.",
     )
-    group.add_argument("--proposer", choices=("openai-compatible",), help="the proposer plug-in to use")
+    group.add_argument("--proposer", choices=("learned", "openai-compatible"), help="the proposer plug-in to use")
     group.add_argument("--proposer-url", metavar="URL", help="OpenAI-compatible endpoint (http://127.0.0.1:8080/v1)")
-    group.add_argument("--proposer-model", metavar="NAME", help="the model name the endpoint serves")
+    group.add_argument(
+        "--proposer-model", metavar="NAME", help="learned: the model file (train-proposer); openai-compatible: its name"
+    )
     group.add_argument(
         "--proposer-timeout", type=float, default=10.0, metavar="S", help="seconds to wait for a proposal (10)"
     )
@@ -285,7 +311,13 @@ def _proposer(args: argparse.Namespace, engine):
             raise BtVlaError("--proposer: only with --policy proposer or hybrid")
         return None
     if not args.proposer:
-        raise BtVlaError(f"--policy {args.policy}: needs --proposer (openai-compatible)")
+        raise BtVlaError(f"--policy {args.policy}: needs --proposer (learned or openai-compatible)")
+    if args.proposer == "learned":
+        from bt_vla.proposers.learned import LearnedModel, LearnedProposer
+
+        if not args.proposer_model:
+            raise BtVlaError("--proposer learned: needs --proposer-model FILE.npz (bt-vla train-proposer)")
+        return LearnedProposer(LearnedModel.load(Path(args.proposer_model)))
     if not (0 < args.proposer_timeout <= 600):
         raise BtVlaError(f"--proposer-timeout: must be between 0 and 600 seconds, got {args.proposer_timeout}")
     from bt_vla.proposers.openai_compatible import OpenAICompatibleProposer
@@ -386,6 +418,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "convert": _convert,
             "export": _export,
             "ros2": _ros2,
+            "train-proposer": _train_proposer,
         }
         return commands[args.command](args)
     except BtVlaError as exc:
@@ -679,10 +712,19 @@ def _eval(args: argparse.Namespace) -> int:
     if args.workers is not None and args.scheduler:
         raise BtVlaError("--workers and --scheduler: give one (the Dask cluster has its own workers)")
     cases = load_suite(args.suite)
-    options = EngineOptions(rules_dir=args.rules, trees_dir=args.trees)
     from bt_vla.engine import Engine
 
-    Engine(rules_dir=args.rules, trees_dir=args.trees)  # bad rules or trees: refused here, not once per worker
+    engine = Engine(rules_dir=args.rules, trees_dir=args.trees)  # bad rules or trees: refused here, not per worker
+    _proposer(args, engine)  # and a bad proposer setting (or model file) too
+    options = EngineOptions(
+        rules_dir=args.rules,
+        trees_dir=args.trees,
+        policy=args.policy,
+        proposer=args.proposer,
+        proposer_model=str(Path(args.proposer_model).resolve()) if args.proposer == "learned" else args.proposer_model,
+        proposer_url=args.proposer_url,
+        proposer_timeout=args.proposer_timeout,
+    )
     started = time.perf_counter()
     outcomes = evaluate(cases, workers=args.workers, scheduler=args.scheduler, options=options, progress=Progress())
     seconds = time.perf_counter() - started
@@ -765,6 +807,8 @@ def _gen(args: argparse.Namespace) -> int:
     from bt_vla.progress import Progress
     from bt_vla.scenario_gen import generate, load_templates, write_suite
 
+    if not 0.0 <= args.paraphrase_share <= 1.0:
+        raise BtVlaError(f"--paraphrase-share: must be between 0 and 1, got {args.paraphrase_share}")
     if not 0 < args.n <= 10_000_000:
         raise BtVlaError(f"--n: must be between 1 and 10,000,000, got {args.n}")
     out = Path(args.out)
@@ -773,7 +817,7 @@ def _gen(args: argparse.Namespace) -> int:
     progress = Progress()
 
     def counted():
-        for i, case in enumerate(generate(args.n, args.seed, templates), start=1):
+        for i, case in enumerate(generate(args.n, args.seed, templates, args.paraphrase_share), start=1):
             if i % 500 == 0 or i == args.n:
                 progress(i, args.n, "cases")
             yield case
@@ -830,6 +874,32 @@ def _called_trees(library, name: str, seen: list[str] | None = None) -> list[str
     for call in library.get(name).subtrees:
         _called_trees(library, call[0], seen)
     return seen
+
+
+def _train_proposer(args: argparse.Namespace) -> int:
+    import time
+
+    from bt_vla.proposers.learned import train, training_examples
+    from bt_vla.suite import load_suite
+
+    out = Path(args.out)
+    check_output_path(out, "--out")
+    if not 1 <= args.epochs <= 100_000:
+        raise BtVlaError(f"--epochs: must be between 1 and 100,000, got {args.epochs}")
+    examples = training_examples(load_suite(args.suite))
+    started = time.perf_counter()
+    model = train(examples, epochs=args.epochs)
+    model.save(out)
+    correct = sum(
+        all(model.predict(text)[h][0] == intent.get(h, "none") for h in ("task", "noun", "color"))
+        for text, intent in examples
+    )
+    print(
+        f"bt-vla: trained on {len(examples)} cases in {time.perf_counter() - started:.1f} s "
+        f"(training accuracy {correct / len(examples):.1%} on task, noun and colour); saved to {out}",
+        file=sys.stderr,
+    )
+    return 0
 
 
 def _ros2(args: argparse.Namespace) -> int:

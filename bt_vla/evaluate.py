@@ -38,6 +38,11 @@ class EngineOptions:
 
     rules_dir: str | None = None
     trees_dir: str | None = None
+    policy: str = "rules"  # rules | proposer | hybrid (bt_vla.proposers)
+    proposer: str | None = None  # learned | openai-compatible
+    proposer_model: str | None = None
+    proposer_url: str | None = None
+    proposer_timeout: float = 10.0
 
 
 # --- one case --------------------------------------------------------------------------------------------
@@ -54,6 +59,32 @@ def _engine(options: EngineOptions) -> Any:
     if options not in engines:
         engines[options] = Engine(rules_dir=options.rules_dir, trees_dir=options.trees_dir)
     return engines[options]
+
+
+def _proposer(options: EngineOptions, engine: Any) -> Any:
+    """The proposer of ``options``, built once per worker thread (a learned model loads once)."""
+    if options.policy == "rules":
+        return None
+    cache = getattr(_local, "proposers", None)
+    if cache is None:
+        cache = _local.proposers = {}
+    if options not in cache:
+        if options.proposer == "learned":
+            from pathlib import Path
+
+            from bt_vla.proposers.learned import LearnedModel, LearnedProposer
+
+            cache[options] = LearnedProposer(LearnedModel.load(Path(options.proposer_model or "")))
+        else:
+            from bt_vla.proposers.openai_compatible import OpenAICompatibleProposer
+
+            cache[options] = OpenAICompatibleProposer(
+                options.proposer_url or "",
+                options.proposer_model or "",
+                tuple(engine.rules.tasks),
+                options.proposer_timeout,
+            )
+    return cache[options]
 
 
 def _scene(engine: Any, case: Case) -> Any:
@@ -76,7 +107,13 @@ def run_case(case: dict[str, Any], options: EngineOptions = EngineOptions()) -> 
     started = time.perf_counter()
     try:
         scene = _scene(engine, c)
-        record = engine.run(c.text, scene)
+        proposer = _proposer(options, engine)
+        if proposer is None:
+            record = engine.run(c.text, scene)
+        else:
+            from bt_vla.proposers import decide
+
+            record = decide(engine, c.text, scene, options.policy, proposer).record
     except BtVlaError as exc:  # the case itself is unusable: bad scene, unknown robot, empty text
         out.update(got="invalid", ok=False, error=f"{exc}", latency_ms=(time.perf_counter() - started) * 1e3)
         return out
@@ -121,6 +158,7 @@ def run_case(case: dict[str, Any], options: EngineOptions = EngineOptions()) -> 
         why="; ".join(problems),
         latency_ms=latency,
         confidence=record.confidence.get("overall"),
+        source=record.source,
         scored=_scored(record.grounding, scene),
     )
     return out

@@ -23,8 +23,9 @@ from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, where
 DEFAULT_TEMPLATES = files("bt_vla") / "templates" / "scenarios.yaml"
 _TOP_KEYS = {
     "robot", "user", "fixed", "area", "far_area", "spacing_m", "extra_objects", "clutter_objects", "objects",
-    "confidence", "low_confidence", "heavy_weight", "instructions", "tasks", "kinds",
+    "confidence", "low_confidence", "heavy_weight", "instructions", "tasks", "kinds", "paraphrase",
 }  # fmt: skip
+_OPTIONAL = {"paraphrase"}
 KINDS = ("plain", "distractor", "clutter", "ambiguous", "absent", "low_confidence", "overweight", "unreachable")
 TASKS = ("pick_up", "place", "bring")
 
@@ -50,7 +51,7 @@ def load_templates(path: str | Path | None = None) -> Templates:
     unknown = sorted(set(data) - _TOP_KEYS)
     if unknown:
         raise TemplateError(f"{where(data, unknown[0])}: unknown key {unknown[0]!r}")
-    missing = sorted(_TOP_KEYS - set(data))
+    missing = sorted(_TOP_KEYS - _OPTIONAL - set(data))
     if missing:
         raise TemplateError(f"{source}:1: missing key {missing[0]!r}")
     for kind in data["kinds"]:
@@ -65,9 +66,14 @@ def load_templates(path: str | Path | None = None) -> Templates:
     return Templates(json.loads(json.dumps(data)), str(source))
 
 
-def generate(n: int, seed: int, templates: Templates | None = None) -> Iterator[dict[str, Any]]:
-    """``n`` cases (suite mappings with inline scenes); case ``i`` depends only on ``seed`` and ``i``."""
+def generate(
+    n: int, seed: int, templates: Templates | None = None, paraphrase_share: float = 0.0
+) -> Iterator[dict[str, Any]]:
+    """``n`` cases (suite mappings with inline scenes); case ``i`` depends only on ``seed`` and ``i``. A
+    ``paraphrase_share`` of them are phrased with the templates' ``paraphrase`` words (tag ``paraphrase``)."""
     t = (templates or load_templates()).data
+    if paraphrase_share and not t.get("paraphrase"):
+        raise TemplateError("--paraphrase-share: the templates have no 'paraphrase' section")
     kinds = list(t["kinds"])
     kind_weights = [float(t["kinds"][k]["weight"]) for k in kinds]
     tasks = list(t["tasks"])
@@ -77,7 +83,7 @@ def generate(n: int, seed: int, templates: Templates | None = None) -> Iterator[
         for _attempt in range(50):  # a scene that cannot be laid out (too crowded) is drawn again
             kind = rng.choices(kinds, kind_weights)[0]
             task = rng.choices(tasks, task_weights)[0]
-            case = _case(rng, t, kind, task)
+            case = _case(rng, t, kind, task, paraphrase=rng.random() < paraphrase_share)
             if case is not None:
                 case["id"] = f"gen-{seed}-{i:06d}"
                 yield case
@@ -129,7 +135,9 @@ def _place(rng: random.Random, t: dict[str, Any], objects: list[dict[str, Any]],
     return True
 
 
-def _case(rng: random.Random, t: dict[str, Any], kind: str, task: str) -> dict[str, Any] | None:
+def _case(
+    rng: random.Random, t: dict[str, Any], kind: str, task: str, paraphrase: bool = False
+) -> dict[str, Any] | None:
     catalogue = t["objects"]
     entry = rng.choice(catalogue)
     colors = list(entry["colors"])
@@ -162,8 +170,15 @@ def _case(rng: random.Random, t: dict[str, Any], kind: str, task: str) -> dict[s
     rng.shuffle(objects)
     if not _place(rng, t, objects, far={target["id"]} if kind == "unreachable" else set()):
         return None
-    phrasing = rng.choice(t["instructions"][task])
-    text = phrasing.format(color=said_color, noun=entry["class"])
+    if paraphrase:
+        words = t["paraphrase"]
+        phrasing = rng.choice(words["instructions"][task])
+        color_word = rng.choice(words["colors"].get(said_color, [said_color]))
+        noun_word = rng.choice(words["nouns"].get(entry["class"], [entry["class"]]))
+    else:
+        phrasing = rng.choice(t["instructions"][task])
+        color_word, noun_word = said_color, entry["class"]
+    text = phrasing.format(color=color_word, noun=noun_word)
     expect = t["kinds"][kind]["expect"]
     case: dict[str, Any] = {
         "text": text,
@@ -174,7 +189,8 @@ def _case(rng: random.Random, t: dict[str, Any], kind: str, task: str) -> dict[s
             "objects": [dict(f, confidence=0.99, fixed=True) for f in t["fixed"]] + objects,
         },
         "expect": expect,
-        "tags": [kind, task],
+        "tags": [kind, task] + (["paraphrase"] if paraphrase else []),
+        "intent": {"task": task, "noun": entry["class"], "color": said_color},
     }
     if expect == "act":
         case["targets"] = [target["id"]]

@@ -12,6 +12,7 @@ A case is a mapping:
     candidates: [red_cup, blue_cup]      # optional: the objects an "ask" must name (in any order)
     tags: [colour]                       # optional: metrics are broken down by tag
     id: kitchen-001                      # optional; default: file:line
+    intent: {task: pick_up, noun: cup, color: red}  # optional: what the words mean (to train a proposer)
 
 A YAML file holds ``cases: [...]`` (the language corpus in ``tests/corpus`` is a suite); a ``.jsonl`` file holds
 one case per line (what ``bt-vla gen`` writes). Every problem is reported with the file and line.
@@ -29,7 +30,9 @@ from bt_vla.resources import is_file, resolve_named, scenes_dir
 from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, read_text, where
 
 EXPECTATIONS = ("act", "ask", "refuse")
-_KEYS = {"id", "text", "instruction", "scene", "robot", "expect", "targets", "destination", "candidates", "tags"}
+_KEYS = {
+    "id", "text", "instruction", "scene", "robot", "expect", "targets", "destination", "candidates", "tags", "intent",
+}  # fmt: skip
 
 
 class SuiteError(BtVlaError):
@@ -47,6 +50,7 @@ class Case:
     destination: tuple[str, ...] | None = None  # acceptable destination ids
     candidates: tuple[str, ...] | None = None
     tags: tuple[str, ...] = field(default_factory=tuple)
+    intent: dict[str, str] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """A plain, picklable form (what worker processes and Dask receive)."""
@@ -60,6 +64,7 @@ class Case:
             "destination": list(self.destination) if self.destination is not None else None,
             "candidates": list(self.candidates) if self.candidates is not None else None,
             "tags": list(self.tags),
+            "intent": self.intent,
         }
 
     @classmethod
@@ -74,6 +79,7 @@ class Case:
             destination=tuple(d["destination"]) if d.get("destination") is not None else None,
             candidates=tuple(d["candidates"]) if d.get("candidates") is not None else None,
             tags=tuple(d.get("tags") or ()),
+            intent=d.get("intent"),
         )
 
 
@@ -173,6 +179,11 @@ def _case(raw: Any, location: str, base: Path, default_id: str) -> Case:
     tags = raw.get("tags") or []
     if not isinstance(tags, list) or not all(isinstance(t, str) for t in tags):
         raise SuiteError(f"{location}: tags: must be a list of words")
+    intent = raw.get("intent")
+    if intent is not None and (
+        not isinstance(intent, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in intent.items())
+    ):
+        raise SuiteError(f"{location}: intent: a mapping of task, noun and color words")
     robot = raw.get("robot")
     if robot is not None and not isinstance(robot, str):
         raise SuiteError(f"{location}: robot: a robot name or config path")
@@ -192,4 +203,5 @@ def _case(raw: Any, location: str, base: Path, default_id: str) -> Case:
         ),
         candidates=_strings(raw["candidates"], location, "candidates") if "candidates" in raw else None,
         tags=tuple(tags),
+        intent=dict(intent) if intent is not None else None,
     )

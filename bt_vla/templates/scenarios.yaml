@@ -48,3 +48,14 @@ kinds:                                   # weight: how often; expect: the decisi
   low_confidence: {weight: 8, expect: ask}     # the target is barely detected
   overweight: {weight: 8, expect: refuse}      # heavier than the payload
   unreachable: {weight: 8, expect: refuse}     # on the far table
+
+# Phrasings the shipped lexicon does not know (bt-vla gen --paraphrase-share P): for training and
+# measuring a learned proposer, which the hybrid policy asks when the rules cannot parse an instruction.
+paraphrase:
+  instructions:
+    pick_up: ["yoink the {color} {noun}", "snag the {color} {noun} for me", "nab that {color} {noun}"]
+    place: ["park the {color} {noun} onto the tray", "plonk the {color} {noun} on the tray"]
+    bring: ["fetch me the {color} {noun}", "pass along the {color} {noun} to me"]
+  colors: {red: [crimson, scarlet], blue: [navy, cobalt], green: [emerald, lime], white: [ivory, snowy],
+           yellow: [golden, lemon], silver: [metallic, steely], brown: [chocolate, tan]}
+  nouns: {cup: [beaker, tumbler], bottle: [flask, carafe], can: [canister], apple: [pome], box: [crate, case]}
