@@ -156,8 +156,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     ev.add_argument("--out", metavar="FILE", help="write the scores and every case's outcome as JSON")
     ev.add_argument("--html", metavar="FILE", help="write the scores and the failed cases as one HTML page")
-    ev.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
-    ev.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
+    _rule_options(ev)
     ev.add_argument("--failures", type=int, default=10, metavar="N", help="list the first N failed cases (default 10)")
     ev.add_argument(
         "--calibration",
@@ -186,8 +185,7 @@ def _parser() -> argparse.ArgumentParser:
     cal.add_argument("--calibration-fraction", type=float, default=0.5, metavar="F", help="share used to fit (0.5)")
     cal.add_argument("--seed", type=int, default=0, help="seed of the calibration/test split")
     cal.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: all cores)")
-    cal.add_argument("--rules", metavar="DIR", help="the rule base to calibrate (default: the bundled one)")
-    cal.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
+    _rule_options(cal)
     cal.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
     gen = sub.add_parser(
@@ -371,6 +369,11 @@ def _playback_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _rule_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
+    parser.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
+
+
 def _engine_options(parser: argparse.ArgumentParser) -> None:
     """The options that configure an Engine, shared by run and chat."""
     parser.add_argument(
@@ -382,8 +385,7 @@ def _engine_options(parser: argparse.ArgumentParser) -> None:
         metavar="FILE",
         help="IK warm-start memory: seed IK from the solutions kept in FILE and save them back after the run",
     )
-    parser.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
-    parser.add_argument("--trees", metavar="DIR", help="folder of behaviour trees (default: the bundled trees/)")
+    _rule_options(parser)
     parser.add_argument(
         "--realtime", action="store_true", help="run on the wall clock, one tick per tick_s (default: simulated time)"
     )
