@@ -6,9 +6,9 @@ well it fits the words times how sure perception is of it); on a labelled calibr
 nonconformity of a case is 1 minus the best score among the candidates its label accepts; the threshold is
 1 minus the ceil((n + 1)(1 - alpha)) / n quantile of those, with alpha = 1 - target. At run time the
 prediction set is every candidate scoring at least the threshold: several members, ask which; one, act on
-it; none, act on the best candidate as before. On exchangeable data the set holds an acceptable candidate
-with probability at least the target, and the robot asks only when the set has more than one member: a
-higher target gives a lower threshold, larger sets and more questions.
+it; none, the uncalibrated rule decides (its ties ask, its confidence thresholds ask about what is barely
+seen). On exchangeable data the set holds an acceptable candidate with probability at least the target:
+a higher target gives a lower threshold, larger sets and more questions.
 """
 
 from __future__ import annotations
@@ -39,10 +39,10 @@ class Calibration:
     threshold: float
     calibration_cases: int
     test_cases: int
-    coverage: float  # test cases whose set holds an acceptable candidate
+    coverage: float  # test cases whose prediction set holds an acceptable candidate (what conformal promises)
     help_rate: float  # test cases whose set has several members: the robot asks
     exact_set_rate: float  # test cases whose set is exactly the acceptable candidates
-    act_correct_rate: float  # of the test cases it acts on (one member, or none: the best), how many are right
+    act_correct_rate: float  # of the test cases it acts on (a one-member set), how many are right
     before: dict[str, float]  # the same rates under the uncalibrated rule base's decisions
 
     def to_dict(self) -> dict[str, Any]:
@@ -128,12 +128,16 @@ def calibrate(
     if not test:
         raise BtVlaError("the test split is empty: use more cases or a smaller --calibration-fraction")
     threshold = fit_threshold(calibration, target)
-    after = rates(test, [prediction_set(p, threshold) for p in test])
     before_sets = []
     for p in test:  # what the uncalibrated rule base did: acted on its target, or asked among candidates
         o = outcomes_by_id[p.id]
         acted = o.get("got") == "act" and o.get("targets")
         before_sets.append(set(o["targets"][:1]) if acted else set(o.get("candidates") or []) or {"?", "??"})
+    # an empty prediction set leaves the decision to the uncalibrated rule, as the grounder does
+    raw_sets = [prediction_set(p, threshold) for p in test]
+    after_sets = [raw or before for raw, before in zip(raw_sets, before_sets, strict=True)]
+    after = rates(test, after_sets)
+    after["coverage"] = rates(test, raw_sets)["coverage"]  # the conformal guarantee is about the raw sets
     return Calibration(target, threshold, len(calibration), len(test), before=rates(test, before_sets), **after)
 
 

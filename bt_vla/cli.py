@@ -735,12 +735,11 @@ def _eval(args: argparse.Namespace) -> int:
         from bt_vla.calibration import reliability
 
         result["calibration"] = reliability(outcomes)
-    count = args.workers or os.cpu_count() or 1
-    how = f"Dask at {args.scheduler}" if args.scheduler else f"{count} worker{'s' if count > 1 else ''}"
-    print(f"{len(outcomes)} cases in {seconds:.1f} s ({len(outcomes) / seconds:.0f} decisions/s, {how})")
-    print(format_scores(result, failures=args.failures))
-    if "calibration" in result:
-        _print_reliability(result["calibration"])
+    # the files first: a reader that closes the pipe early (| head) must not cost the report
+    if args.out:
+        _write_text(Path(args.out), json.dumps(result, indent=1) + "\n", "--out")
+    if args.html:
+        _write_text(Path(args.html), eval_html(result, f"bt_vla eval: {args.suite}"), "--html")
     if args.plot:
         from bt_vla.calibration import reliability_png
 
@@ -749,10 +748,12 @@ def _eval(args: argparse.Namespace) -> int:
         except OSError as exc:
             raise BtVlaError(f"{args.plot}: --plot: cannot write it: {exc.strerror or exc}") from exc
         print(f"bt-vla: plot written to {args.plot}", file=sys.stderr)
-    if args.out:
-        _write_text(Path(args.out), json.dumps(result, indent=1) + "\n", "--out")
-    if args.html:
-        _write_text(Path(args.html), eval_html(result, f"bt_vla eval: {args.suite}"), "--html")
+    count = args.workers or os.cpu_count() or 1
+    how = f"Dask at {args.scheduler}" if args.scheduler else f"{count} worker{'s' if count > 1 else ''}"
+    print(f"{len(outcomes)} cases in {seconds:.1f} s ({len(outcomes) / seconds:.0f} decisions/s, {how})")
+    print(format_scores(result, failures=args.failures))
+    if "calibration" in result:
+        _print_reliability(result["calibration"])
     return 0
 
 

@@ -83,6 +83,7 @@ def _proposer(options: EngineOptions, engine: Any) -> Any:
                 options.proposer_model or "",
                 tuple(engine.rules.tasks),
                 options.proposer_timeout,
+                os.environ.get("BT_VLA_PROPOSER_API_KEY", ""),  # read here: the key never travels in the options
             )
     return cache[options]
 

@@ -129,7 +129,9 @@ class Grounder:
             # any fitting object will do: prefer the best fit, then the most confidently perceived
             return Grounding(ref, "unique", best.object_id, tuple(fitting), (), best.score)
         if self.t.conformal_threshold is not None:
-            return self._conformal(ref, fitting, objects, self.t.conformal_threshold)
+            calibrated = self._conformal(ref, fitting, objects, self.t.conformal_threshold)
+            if calibrated is not None:
+                return calibrated
         tied = tuple(
             sorted(
                 (c.object_id for c in fitting if c.score >= self.t.ambiguity_ratio * best.score),
@@ -149,10 +151,10 @@ class Grounder:
 
     def _conformal(
         self, ref: Reference, fitting: list[Candidate], objects: dict[str, SceneObject], threshold: float
-    ) -> Grounding:
+    ) -> Grounding | None:
         """The calibrated rule: the prediction set is every candidate whose fit times detection confidence
-        clears the threshold. Several members: ask which. One: act on it. None: act on the best fit, as
-        without calibration (the confidence thresholds still ask about a barely detected object)."""
+        clears the threshold. Several members: ask which. One: act on it. None: the calibration cannot
+        tell, so the uncalibrated rule decides (None), with its ties and confidence thresholds."""
         members = sorted(
             (c for c in fitting if conformal_score(c, objects) >= threshold),
             key=lambda c: (-objects[c.object_id].position[1], objects[c.object_id].position[0], c.object_id),
@@ -160,7 +162,7 @@ class Grounder:
         if len(members) > 1:
             return Grounding(ref, "ambiguous", None, tuple(fitting), tuple(c.object_id for c in members), 0.5)
         if not members:
-            return Grounding(ref, "unique", fitting[0].object_id, tuple(fitting), (), fitting[0].score)
+            return None
         return Grounding(ref, "unique", members[0].object_id, tuple(fitting), (), conformal_score(members[0], objects))
 
     # -- which of several ----------------------------------------------------------------------

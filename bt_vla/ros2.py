@@ -52,6 +52,8 @@ class DecisionBridge:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
             return f"scene: not JSON: {exc.msg} at line {exc.lineno}"
+        except RecursionError:
+            return "scene: nested too deeply to read"
         try:
             self.scene = self.engine.scene_from_dict(data, source="scene topic")
         except BtVlaError as exc:

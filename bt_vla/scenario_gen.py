@@ -10,6 +10,7 @@ or out of reach is refused. The same seed gives the same suite, case for case.
 from __future__ import annotations
 
 import json
+import math
 import random
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -18,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from bt_vla.errors import BtVlaError
+from bt_vla.suite import EXPECTATIONS
 from bt_vla.yaml_lines import LineDict, load_yaml_with_lines, where
 
 DEFAULT_TEMPLATES = files("bt_vla") / "templates" / "scenarios.yaml"
@@ -60,10 +62,65 @@ def load_templates(path: str | Path | None = None) -> Templates:
     for task in data["tasks"]:
         if task not in TASKS or task not in data["instructions"]:
             raise TemplateError(f"{where(data['tasks'], task)}: tasks: {task!r} needs phrasings under instructions")
+    _check_values(data)
+    return Templates(json.loads(json.dumps(data)), str(source))
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _pair(node: Any, key: str, integer: bool = False) -> None:
+    value = node.get(key) if isinstance(node, dict) else None
+    kind = (lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= 0) if integer else _is_number
+    if not (isinstance(value, list) and len(value) == 2 and all(kind(v) for v in value) and value[0] <= value[1]):
+        what = "whole numbers" if integer else "numbers"
+        raise TemplateError(f"{where(node, key)}: {key}: must be [low, high], two {what} with low <= high")
+
+
+def _check_values(data: Any) -> None:
+    """The values, not only the keys: a bad template is refused here with file:line, not mid-generation."""
+    for key in ("confidence", "low_confidence", "heavy_weight"):
+        _pair(data, key)
+    for key in ("extra_objects", "clutter_objects"):
+        _pair(data, key, integer=True)
+    if not _is_number(data["spacing_m"]) or data["spacing_m"] <= 0:
+        raise TemplateError(f"{where(data, 'spacing_m')}: spacing_m: must be a positive number of metres")
+    for key in ("area", "far_area"):
+        if not isinstance(data[key], dict):
+            raise TemplateError(f"{where(data, key)}: {key}: must be a mapping with x and y ranges")
+        for axis in ("x", "y"):
+            _pair(data[key], axis)
+    for kind, spec in data["kinds"].items():
+        if not isinstance(spec, dict) or spec.get("expect") not in EXPECTATIONS:
+            raise TemplateError(f"{where(data['kinds'], kind)}: kinds: {kind}: expect must be one of act, ask, refuse")
+        if not _is_number(spec.get("weight")) or spec["weight"] <= 0:
+            raise TemplateError(f"{where(data['kinds'], kind)}: kinds: {kind}: weight must be a positive number")
+    for task, weight in data["tasks"].items():
+        if not _is_number(weight) or weight <= 0:
+            raise TemplateError(f"{where(data['tasks'], task)}: tasks: {task}: must be a positive weight")
+    sections = [data["instructions"]] + ([data["paraphrase"]["instructions"]] if data.get("paraphrase") else [])
+    for section in sections:
+        for task, phrasings in section.items():
+            if not isinstance(phrasings, list) or not phrasings:
+                raise TemplateError(f"{where(section, task)}: {task}: must be a list of phrasings")
+            for phrasing in phrasings:
+                try:
+                    str(phrasing).format(color="red", noun="cup")
+                except (KeyError, IndexError, ValueError) as exc:
+                    raise TemplateError(
+                        f"{where(section, task)}: {task}: {phrasing!r}: only {{color}} and {{noun}} can be filled in"
+                    ) from exc
     for entry in data["objects"]:
+        if not isinstance(entry, dict) or not isinstance(entry.get("class"), str):
+            raise TemplateError(f"{where(entry)}: objects: each entry needs a class")
         if len(entry.get("colors") or []) < 2:
             raise TemplateError(f"{where(entry)}: objects: each class needs two or more colors (for distractors)")
-    return Templates(json.loads(json.dumps(data)), str(source))
+        size = entry.get("size")
+        ok = isinstance(size, list) and len(size) == 2 and all(isinstance(s, list) and len(s) == 3 for s in size)
+        if not ok or not all(_is_number(v) and v > 0 for s in size for v in s):
+            raise TemplateError(f"{where(entry, 'size')}: size: must be [[min x, y, z], [max x, y, z]] in metres")
+        _pair(entry, "weight")
 
 
 def generate(

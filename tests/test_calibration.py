@@ -87,6 +87,11 @@ def test_the_overlay_changes_decisions_through_rules(tmp_path, suite):
     )
     assert default["decision"] == "request_clarification"
     assert calibrated["decision"] == "simple_action" and calibrated["targets"] == [cups[0]["id"]]
+    # an empty prediction set leaves the decision to the uncalibrated rule: three containers still ask
+    containers = json.loads(
+        run_cli("run", "pick up the container", "--scene", "kitchen", "--json", "--rules", str(out)).stdout
+    )
+    assert containers["decision"] == "request_clarification"
     # and two equally good cups still make a question, now because both are in the prediction set
     both = json.loads(run_cli("run", "pick up the cup", "--scene", "kitchen", "--json", "--rules", str(out)).stdout)
     assert both["decision"] == "request_clarification" and sorted(both["candidates"]) == ["blue_cup", "red_cup"]

@@ -4,6 +4,7 @@ process pool and on a local Dask cluster, with the same outcomes whichever runs 
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -179,6 +180,16 @@ def test_templates_are_checked(tmp_path):
     broken.write_text(text.replace("  plain:", "  simple:"))
     with pytest.raises(TemplateError, match="kinds: 'simple' is not one of"):
         load_templates(broken)
+    for old, new, message in [
+        ("plain: {weight: 35, expect: act}", "plain: {weight: 35, expect: maybe}", "expect must be one of act, ask"),
+        ("grab the {color} {noun}", "grab the {colour} {noun}", "only {color} and {noun} can be filled in"),
+        ("spacing_m: 0.17", "spacing_m: -1", "spacing_m: must be a positive number"),
+        ("extra_objects: [0, 3]", "extra_objects: [3, 0]", "extra_objects: must be [low, high]"),
+    ]:
+        bad = tmp_path / "bad.yaml"
+        bad.write_text(text.replace(old, new))
+        with pytest.raises(TemplateError, match=re.escape(message)):
+            load_templates(bad)
     cramped = tmp_path / "cramped.yaml"
     cramped.write_text(text.replace("spacing_m: 0.17", "spacing_m: 2.0"))
     with pytest.raises(TemplateError, match="no room to lay out a scene"):

@@ -28,12 +28,20 @@ class Endpoint:
                 length = int(self.headers.get("Content-Length", 0))
                 endpoint.requests.append({"path": self.path, "body": json.loads(self.rfile.read(length))})
                 status, body, delay = endpoint.script.pop(0) if endpoint.script else (500, "{}", 0.0)
-                time.sleep(delay)
+                time.sleep(max(delay, 0.0))
                 try:
                     self.send_response(status)
+                    if status in (301, 302, 307):
+                        self.send_header("Location", "http://127.0.0.1:9/elsewhere")
                     self.send_header("Content-Type", "application/json")
                     self.end_headers()
-                    self.wfile.write(body.encode())
+                    if delay < 0:  # drip the body, a byte every -delay seconds
+                        for byte in body.encode():
+                            self.wfile.write(bytes([byte]))
+                            self.wfile.flush()
+                            time.sleep(-delay)
+                    else:
+                        self.wfile.write(body.encode())
                 except (BrokenPipeError, ConnectionResetError):
                     pass  # the client gave up (a timeout test)
 
@@ -185,3 +193,77 @@ def test_cli_runs_with_a_proposer_and_checks_its_options(endpoint):
     ]:
         proc = run_cli("run", "pick up the red cup", "--scene", "kitchen", *args)
         assert proc.returncode == 2 and message in proc.stderr, (args, proc.stderr)
+
+
+@pytest.mark.parametrize(
+    "instruction",
+    ["don't yoink the red cup", "stop, do not touch the crimson mug", "wait, leave the red cup alone"],
+)
+def test_no_proposal_acts_on_an_instruction_that_says_not_to(endpoint, proposer, engine, kitchen, instruction):
+    for policy in ("hybrid", "proposer"):
+        endpoint.answer(_proposal())
+        record = decide(engine, instruction, kitchen, policy, proposer).record
+        assert record.outcome == "not_run" and record.source == "rules", (policy, record.reasons)
+    assert endpoint.requests == []  # not even asked
+
+
+def test_hybrid_leaves_an_object_that_is_not_there_to_the_rules(endpoint, proposer, engine, kitchen):
+    endpoint.answer(_proposal(targets=("blue_cup",)))
+    record = decide(engine, "bring me the orange cup", kitchen, "hybrid", proposer).record
+    assert record.decision == "request_clarification" and "orange cup" in record.question
+    assert endpoint.requests == []
+
+
+def test_a_proposal_that_contradicts_the_words_understood_is_not_used(endpoint, proposer, engine, kitchen):
+    endpoint.answer(_proposal(targets=("blue_cup",)))  # the instruction says red
+    outcome = decide(engine, "yoink the red cup", kitchen, "hybrid", proposer)
+    assert outcome.consulted and outcome.record.source == "rules" and outcome.record.outcome == "not_run"
+    assert any("blue_cup is not red" in r for r in outcome.record.reasons)
+    endpoint.answer(_proposal(targets=("water_bottle",)))  # ... and a cup
+    outcome = decide(engine, "yoink the red cup", kitchen, "hybrid", proposer)
+    assert outcome.record.outcome == "not_run" and any("is not a cup" in r for r in outcome.record.reasons)
+
+
+def test_an_unsure_proposal_is_not_acted_on(endpoint, proposer, engine, kitchen):
+    endpoint.answer(_proposal(confidence=0.3))
+    outcome = decide(engine, "yoink the red cup", kitchen, "hybrid", proposer)
+    assert outcome.record.outcome == "not_run" and any("not sure (0.30" in r for r in outcome.record.reasons)
+
+
+def test_the_engine_checks_a_plug_ins_proposal_itself(engine, kitchen):
+    from bt_vla.proposers import Proposal
+
+    for confidence in (5.0, float("nan"), -1.0):
+        with pytest.raises(ProposerError, match="confidence must be a number in"):
+            engine.run("x", kitchen, proposal=Proposal("pick_up", ("red_cup",), None, confidence, "plug-in"))
+
+
+def test_the_timeout_covers_the_whole_answer(endpoint, proposer, engine, kitchen):
+    endpoint.answer(_proposal(), delay=-0.2)  # a byte every 0.2 s: each read is quick, the answer is not
+    started = time.monotonic()
+    outcome = decide(engine, "yoink the red cup", kitchen, "hybrid", proposer)
+    assert time.monotonic() - started < 3.0 and outcome.record.outcome == "not_run"
+    assert any("within 1 s" in r for r in outcome.record.reasons)
+
+
+def test_redirects_are_not_followed(endpoint, proposer, engine, kitchen):
+    endpoint.answer(_proposal(), status=302)
+    outcome = decide(engine, "yoink the red cup", kitchen, "hybrid", proposer)
+    assert outcome.record.outcome == "not_run" and any("HTTP 302" in r for r in outcome.record.reasons)
+    assert len(endpoint.requests) == 1
+
+
+@pytest.mark.parametrize(
+    "content", ['{"task": "pick_up", "targets": ["red_cup"], "destination": null, "confidence": 1' + "0" * 400 + "}",
+                "[" * 100_000 + "]" * 100_000],
+)  # fmt: skip
+def test_hostile_numbers_and_nesting_are_refused_not_crashed_on(endpoint, proposer, engine, kitchen, content):
+    endpoint.answer(content)
+    outcome = decide(engine, "yoink the red cup", kitchen, "hybrid", proposer)
+    assert outcome.record.outcome == "not_run"
+
+
+def test_bad_urls_are_refused(engine):
+    for url in ("http://[::1", "http://exa mple.com/v1", "file:///etc/passwd"):
+        with pytest.raises(ProposerError):
+            OpenAICompatibleProposer(url, "m", ("pick_up",))

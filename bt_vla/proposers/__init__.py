@@ -14,6 +14,7 @@ rules first; the proposer only when the rules could not parse the instruction or
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -82,7 +83,11 @@ def proposal_from_json(data: Any, proposer: str) -> Proposal:
         raise ProposerError(f"{proposer}: 'targets' names {len(targets)} objects; at most 8")
     if destination is not None and (not isinstance(destination, str) or len(destination) > 128):
         raise ProposerError(f"{proposer}: 'destination' must be an object id, 'user' or null")
-    if isinstance(confidence, bool) or not isinstance(confidence, int | float) or not math.isfinite(confidence):
+    try:
+        finite = not isinstance(confidence, bool) and isinstance(confidence, int | float) and math.isfinite(confidence)
+    except OverflowError:  # an integer of hundreds of digits
+        finite = False
+    if not finite:
         raise ProposerError(f"{proposer}: 'confidence' must be a number in [0, 1]")
     if not 0.0 <= float(confidence) <= 1.0:
         raise ProposerError(f"{proposer}: 'confidence' must be in [0, 1], got {confidence}")
@@ -107,6 +112,7 @@ def parsed_from_proposal(instruction: str, proposal: Proposal) -> Any:
             return Reference(text="you", user=True, definite=True)
         return Reference(text=object_id, object_id=object_id, definite=True)
 
+    check_proposal(proposal)
     destination = reference(proposal.destination) if proposal.destination else None
     targets = proposal.targets or ("",)  # no target: the resolver asks what to act on
     steps = tuple(
@@ -123,49 +129,138 @@ def parsed_from_proposal(instruction: str, proposal: Proposal) -> Any:
     return ParsedInstruction(text=instruction, steps=steps, language_confidence=proposal.confidence)
 
 
-def rules_could_not(record: Any) -> str | None:
-    """Why the rules need help with this record (hybrid policy), or None: they could not parse the
-    instruction (no task, words they do not know) or could not ground what it names. An ambiguity or a
-    refusal is the rules doing their job, not a failure to understand."""
-    if record.decision != "request_clarification":
-        return None
-    if not record.task:
+STOP_WORDS = frozenset({"stop", "wait", "cancel", "halt", "abort", "freeze", "leave", "dont", "don't", "never"})
+MIN_CONFIDENCE = 0.5  # a proposal less sure than this is not acted on: the robot asks
+
+
+def check_proposal(proposal: Proposal) -> Proposal:
+    """The checks ``proposal_from_json`` makes, for proposals built in Python by a plug-in."""
+    c = proposal.confidence
+    try:
+        finite = not isinstance(c, bool) and isinstance(c, int | float) and math.isfinite(c)
+    except OverflowError:
+        finite = False
+    if not finite or not 0.0 <= c <= 1.0:
+        raise ProposerError(f"{proposal.proposer}: confidence must be a number in [0, 1], got {c!r}")
+    if not isinstance(proposal.task, str) or len(proposal.task) > 64:
+        raise ProposerError(f"{proposal.proposer}: task must be a short string")
+    if not isinstance(proposal.targets, tuple | list) or len(proposal.targets) > 8:
+        raise ProposerError(f"{proposal.proposer}: targets must be at most 8 object ids")
+    if not all(isinstance(t, str) and len(t) <= 128 for t in proposal.targets):
+        raise ProposerError(f"{proposal.proposer}: targets must be object ids")
+    if proposal.destination is not None and (
+        not isinstance(proposal.destination, str) or len(proposal.destination) > 128
+    ):
+        raise ProposerError(f"{proposal.proposer}: destination must be an object id, 'user' or None")
+    return proposal
+
+
+def _words(text: str) -> set[str]:
+    return set(re.findall(r"[a-z']+", text.lower()))
+
+
+def forbids(instruction: str, parsed: Any) -> str | None:
+    """Why no proposal may act on this instruction: it says not to, or to stop. The rules' own handling
+    (they never act on a negated step) then stands."""
+    if any(step.negated for step in parsed.steps):
+        return "it says not to"
+    said = _words(instruction)
+    stop = sorted(said & STOP_WORDS) or (["do not"] if " do not " in f" {instruction.lower()} " else [])
+    if stop:
+        return f"it says {stop[0]!r}"
+    return None
+
+
+def rules_need_help(parsed: Any) -> str | None:
+    """Why the rules need a proposer (hybrid policy), or None: they found no task, or met words they do not
+    know. An object that is not there, an ambiguity or a refusal is the rules doing their job."""
+    if any(step.task is None for step in parsed.steps):
         return "the rules found no task in it"
-    if record.unknown_words:
-        return f"the rules did not know {', '.join(repr(w) for w in record.unknown_words[:3])}"
-    if any(g.get("status") == "none" for g in record.grounding):
-        return "the rules could not ground what it names"
+    if parsed.unknown_words:
+        return f"the rules did not know {', '.join(repr(w) for w in parsed.unknown_words[:3])}"
+    return None
+
+
+def disagrees(proposal: Proposal, parsed: Any, engine: Any, scene: Any) -> str | None:
+    """Why the proposal contradicts words the rules did understand (the noun, the colours), or None."""
+    from bt_vla.intent import Reference
+
+    step = next((s for s in parsed.steps if s.target is not None), None)
+    if step is None:
+        return None
+    ref = step.target
+    grounder = engine.resolver.grounder
+    objects = {o.id: o for o in scene.objects}
+    known_noun = ref.noun and ref.noun not in engine.rules.lexicon.generic_nouns
+    known_noun = known_noun and (ref.noun_word or ref.noun) not in parsed.unknown_words
+    for target in proposal.targets:
+        obj = objects.get(target)
+        if obj is None:
+            continue  # the resolver asks about an id the scene does not have
+        if (
+            known_noun
+            and grounder.noun_score(Reference(text=ref.text, noun=ref.noun, noun_word=ref.noun_word), obj)[0] <= 0
+        ):
+            return f"{target} is not a {ref.noun_word or ref.noun}, which the instruction names"
+        if ref.colors and not grounder.score_all(Reference(text=ref.text, colors=ref.colors), [obj])[0].score > 0:
+            return f"{target} is not {' '.join(ref.colors)}, as the instruction says"
     return None
 
 
 def decide(
-    engine: Any, instruction: str, scene: Any, policy: str = "rules", proposer: Proposer | None = None, **run: Any
+    engine: Any,
+    instruction: str,
+    scene: Any,
+    policy: str = "rules",
+    proposer: Proposer | None = None,
+    min_confidence: float = MIN_CONFIDENCE,
+    **run: Any,
 ) -> PolicyOutcome:
-    """One decision under ``policy``; the record's reasons say who decided and why."""
+    """One decision under ``policy``; the record's reasons say who decided and why. A proposal is never
+    acted on when the instruction says not to (or to stop), when it contradicts the words the rules did
+    understand, or when the proposer is less sure than ``min_confidence``: then the rules' decision stands."""
+    from bt_vla.parser import parse, scene_vocabulary
+
     if policy not in POLICIES:
         raise BtVlaError(f"--policy: one of {', '.join(POLICIES)}, got {policy!r}")
     if policy != "rules" and proposer is None:
         raise BtVlaError(f"--policy {policy} needs a proposer (--proposer learned|openai-compatible)")
     if policy == "rules":
         return PolicyOutcome(engine.run(instruction, scene, **run))
-    if policy == "hybrid":
+    parsed = parse(instruction, engine.rules, scene_vocabulary(scene.objects))
+
+    def rules_decide(why: str) -> PolicyOutcome:
         record = engine.run(instruction, scene, **run)
-        why = rules_could_not(record)
-        if why is None:
-            record.reasons.append("decided by the rules (hybrid policy: the proposer was not needed)")
-            return PolicyOutcome(record)
+        record.reasons.append(why)
+        return PolicyOutcome(record, consulted=consulted)
+
+    consulted = False
+    stop = forbids(instruction, parsed)
+    if stop is not None:
+        return rules_decide(f"decided by the rules: no proposer may act on this instruction, {stop}")
+    if policy == "hybrid":
+        need = rules_need_help(parsed)
+        if need is None:
+            return rules_decide("decided by the rules (hybrid policy: the proposer was not needed)")
     assert proposer is not None
+    consulted = True
     try:
-        proposal = proposer.propose(instruction, scene)
+        proposal = check_proposal(proposer.propose(instruction, scene))
     except ProposerError as exc:
         if policy == "hybrid":
-            record.reasons.append(f"hybrid: {why}; the proposer {proposer.name} failed too: {exc}")
-            return PolicyOutcome(record, consulted=True, notes=[str(exc)])
+            return rules_decide(f"hybrid: {need}; the proposer {proposer.name} failed too: {exc}")
         fallback = Proposal("", (), None, 0.0, proposer.name)  # no task: the resolver asks what to do
         record = engine.run(instruction, scene, proposal=fallback, **run)
         record.reasons.append(f"the proposer {proposer.name} failed: {exc}; nothing was proposed, so it asks")
         return PolicyOutcome(record, consulted=True, notes=[str(exc)])
+    problem = disagrees(proposal, parsed, engine, scene)
+    if problem is None and proposal.confidence < min_confidence:
+        problem = f"it was not sure ({proposal.confidence:.2f}, below {min_confidence:.2f})"
+    if problem is not None:
+        outcome = rules_decide(f"the proposal of {proposer.name} was not used: {problem}")
+        outcome.proposal = proposal
+        return outcome
     record = engine.run(instruction, scene, proposal=proposal, **run)
     if policy == "hybrid":
-        record.reasons.append(f"hybrid: {why}, so {proposer.name} was asked; its proposal was checked like any")
+        record.reasons.append(f"hybrid: {need}, so {proposer.name} was asked; its proposal was checked like any")
     return PolicyOutcome(record, consulted=True, proposal=proposal)

@@ -11,9 +11,12 @@ engine checks it like any instruction.
 
 from __future__ import annotations
 
+import http.client
 import json
 import socket
+import time
 import urllib.error
+import urllib.parse
 import urllib.request
 from typing import Any
 
@@ -31,7 +34,12 @@ class OpenAICompatibleProposer:
     name = "openai-compatible"
 
     def __init__(self, url: str, model: str, tasks: tuple[str, ...], timeout_s: float = 10.0, api_key: str = ""):
-        if not url.startswith(("http://", "https://")):
+        try:
+            parts = urllib.parse.urlsplit(url)
+            parts.port  # noqa: B018 (raises on a bad port)
+        except ValueError as exc:
+            raise ProposerError(f"--proposer-url: {url!r} is not a URL: {exc}") from exc
+        if parts.scheme not in ("http", "https") or not parts.hostname or any(c.isspace() for c in url):
             raise ProposerError(f"--proposer-url: {url!r} is not an http(s) URL (e.g. http://127.0.0.1:8080/v1)")
         if not model:
             raise ProposerError("--proposer-model: name the model the endpoint serves")
@@ -63,14 +71,15 @@ class OpenAICompatibleProposer:
         if self.api_key:
             headers["Authorization"] = f"Bearer {self.api_key}"
         request = urllib.request.Request(self.url, data=body, headers=headers, method="POST")
+        deadline = time.monotonic() + self.timeout_s  # for the whole answer, not each read of it
         try:
-            with urllib.request.urlopen(request, timeout=self.timeout_s) as response:
-                raw = response.read(MAX_RESPONSE_BYTES + 1)
+            with _OPENER.open(request, timeout=self.timeout_s) as response:
+                raw = _read_until(response, deadline, self.timeout_s)
         except urllib.error.HTTPError as exc:
             raise ProposerError(f"{self.name}: the endpoint answered HTTP {exc.code}") from exc
         except TimeoutError as exc:
             raise ProposerError(f"{self.name}: no answer within {self.timeout_s:g} s") from exc
-        except (urllib.error.URLError, OSError) as exc:
+        except (urllib.error.URLError, OSError, http.client.HTTPException, ValueError) as exc:
             reason = getattr(exc, "reason", exc)
             if isinstance(reason, TimeoutError | socket.timeout):
                 raise ProposerError(f"{self.name}: no answer within {self.timeout_s:g} s") from exc
@@ -80,6 +89,31 @@ class OpenAICompatibleProposer:
         try:
             content = json.loads(raw)["choices"][0]["message"]["content"]
             data = json.loads(content) if isinstance(content, str) else content
-        except (ValueError, KeyError, IndexError, TypeError) as exc:
+        except (ValueError, KeyError, IndexError, TypeError, RecursionError) as exc:
             raise ProposerError(f"{self.name}: the answer is not a chat completion with JSON content") from exc
         return proposal_from_json(data, self.name)
+
+
+class _NoRedirects(urllib.request.HTTPRedirectHandler):
+    """A redirect would turn the POST into a second request, perhaps to another host with the key."""
+
+    def redirect_request(self, req, fp, code, msg, headers, newurl):
+        return None
+
+
+_OPENER = urllib.request.build_opener(_NoRedirects)
+
+
+def _read_until(response: Any, deadline: float, timeout_s: float) -> bytes:
+    chunks: list[bytes] = []
+    size = 0
+    while True:
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"no complete answer within {timeout_s:g} s")
+        chunk = response.read1(65536)
+        if not chunk:
+            return b"".join(chunks)
+        chunks.append(chunk)
+        size += len(chunk)
+        if size > MAX_RESPONSE_BYTES:
+            return b"".join(chunks)  # the caller refuses it as too large
