@@ -4,11 +4,12 @@ A proposer turns an instruction and a scene into a ``Proposal``: a task, target 
 its own confidence. The engine trusts none of it. The proposal becomes an instruction whose references
 name scene ids, and it goes through the same resolver, trees, IK and safety rules as a parsed one: an id
 the scene does not have is asked about, a task the rule base does not know is asked about, a plan that
-breaks a safety rule is refused. The proposer's confidence is the language confidence, so a hesitant
-proposal asks. The record says ``source: proposer`` and the proposer's name.
+breaks a safety rule is refused. Before that, ``decide`` uses no proposal at all when the instruction
+says not to (or to stop), when the proposal contradicts the words the rules did understand, or when the
+proposer is less sure than ``MIN_CONFIDENCE``. The record says ``source: proposer`` and the proposer's name.
 
 Policies (``--policy``): ``rules`` (the parser only), ``proposer`` (the proposer only) and ``hybrid`` (the
-rules first; the proposer only when the rules could not parse the instruction or ground what it names).
+rules first; the proposer only when the rules could not parse the instruction).
 """
 
 from __future__ import annotations
