@@ -14,6 +14,7 @@ import sys
 import traceback
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -46,18 +47,18 @@ def _parser() -> argparse.ArgumentParser:
         description="Decide whether to act, ask or refuse for a language instruction in a perceived scene, "
         "prove the plan on a real robot model, and run it as a safety-guarded behaviour tree.",
         epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
 
-    run = sub.add_parser(
+    run = _command(
+        sub,
         "run",
+        debug_help="show Python tracebacks for internal errors",
         help="decide and run an instruction against a scene",
         description="Decide and run INSTRUCTION against a scene file; prints a summary or, "
         "with --json, the decision record.",
         epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     run.add_argument("instruction", help='what the robot should do, e.g. "pick up the red cup"')
     run.add_argument("--scene", required=True, help="scene file (YAML/JSON) or a bundled scene name (kitchen)")
@@ -75,15 +76,14 @@ def _parser() -> argparse.ArgumentParser:
     _playback_options(run)
     _policy_options(run)
     run.add_argument("--trace", action="store_true", help="add the tick-by-tick trace to the summary")
-    run.add_argument("--debug", action="store_true", help="show Python tracebacks for internal errors")
 
-    parse = sub.add_parser("parse", help="print what an instruction is parsed into (the Intent)")
+    parse = _command(sub, "parse", help="print what an instruction is parsed into (the Intent)")
     parse.add_argument("instruction")
     parse.add_argument("--scene", help="scene whose nouns and attributes count as known words")
     parse.add_argument("--rules", metavar="DIR", help="folder of rule files merged over the defaults")
-    parse.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    chat = sub.add_parser(
+    chat = _command(
+        sub,
         "chat",
         help="talk to the robot: instructions and answers to its questions, one per line",
         description="An interactive session against one scene (also reads piped input line by line). The scene "
@@ -96,13 +96,11 @@ def _parser() -> argparse.ArgumentParser:
     chat.add_argument("--resume", metavar="FILE", help="continue the conversation recorded in this history file")
     chat.add_argument("--json", action="store_true", help="print each turn as a JSON line instead of text")
     chat.add_argument("--log", metavar="FILE", help="append each turn's decision record to FILE as a JSON line")
-    chat.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    check = sub.add_parser("check", help="validate behaviour-tree files before running them")
+    check = _command(sub, "check", help="validate behaviour-tree files before running them")
     check.add_argument("paths", nargs="*", help="tree files or folders (default: the bundled trees/)")
-    check.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    show = sub.add_parser("show", help="print a behaviour tree")
+    show = _command(sub, "show", help="print a behaviour tree")
     show.add_argument("tree", help="tree file or bundled tree name (pick_up)")
     show.add_argument(
         "--record",
@@ -111,9 +109,9 @@ def _parser() -> argparse.ArgumentParser:
     )
     show.add_argument("--svg", metavar="FILE", help="also draw the tree to FILE as SVG (needs graphviz's dot)")
     show.add_argument("--png", metavar="FILE", help="also draw the tree to FILE as PNG (needs graphviz's dot)")
-    show.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    rep = sub.add_parser(
+    rep = _command(
+        sub,
         "replay",
         help="replay a decision record's plan on the robot model and check it",
         description="Walk the joint paths of a decision record (bt-vla run --json) on the robot model: each "
@@ -123,9 +121,9 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("record", help="a decision record JSON file, or - for stdin")
     rep.add_argument("--robot", help="robot config (default: the record's robot)")
     rep.add_argument("--scene", help="scene whose robot placement to use (default: the record's start)")
-    rep.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    play = sub.add_parser(
+    play = _command(
+        sub,
         "play",
         help="watch a saved decision record's plan: live in meshcat, or as a self-contained HTML file",
         description="Show the plan of a decision record (bt-vla run --json) on the robot model in its scene: "
@@ -133,13 +131,12 @@ def _parser() -> argparse.ArgumentParser:
         "server or network (--html).",
         epilog='examples:\n  bt-vla run "put the red cup on the tray" --scene kitchen --json > record.json\n'
         "  bt-vla play record.json --html plan.html\n  bt-vla play record.json --view",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     _record_options(play)
     _playback_options(play)
-    play.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    ev = sub.add_parser(
+    ev = _command(
+        sub,
         "eval",
         help="run a suite of labelled cases and score the rule base (accuracy, over-ask, overstep, latency)",
         description="Decide every case of SUITE (a YAML or JSON-lines file, or a folder of them; see README "
@@ -147,7 +144,6 @@ def _parser() -> argparse.ArgumentParser:
         "rates, safety violations, crashes and latency percentiles, overall and per tag.",
         epilog="examples:\n  bt-vla eval tests/corpus\n  bt-vla gen --n 2000 --seed 1 --out suite.jsonl && "
         "bt-vla eval suite.jsonl --workers 2 --out report.json --html report.html",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     ev.add_argument("suite", help="suite file (.yaml with 'cases', or .jsonl) or a folder of them")
     ev.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: all cores)")
@@ -165,9 +161,9 @@ def _parser() -> argparse.ArgumentParser:
     )
     ev.add_argument("--plot", metavar="PNG", help="with --calibration, write the reliability diagram as PNG")
     _policy_options(ev)
-    ev.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    cal = sub.add_parser(
+    cal = _command(
+        sub,
         "calibrate",
         help="fit the ask/act threshold on a labelled suite (split conformal) and write a --rules overlay",
         description="Run SUITE, fit the grounding threshold by split conformal prediction on a calibration split "
@@ -177,7 +173,6 @@ def _parser() -> argparse.ArgumentParser:
         epilog="example:\n  bt-vla gen --n 4000 --seed 3 --out suite.jsonl\n"
         "  bt-vla calibrate suite.jsonl --target-success 0.95 --out calibrated/\n"
         '  bt-vla run "pick up the red cup" --scene kitchen --rules calibrated/',
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     cal.add_argument("suite", help="a labelled suite (bt-vla gen output, or hand-written)")
     cal.add_argument("--target-success", type=float, default=0.95, metavar="P", help="coverage to certify (0.95)")
@@ -186,16 +181,15 @@ def _parser() -> argparse.ArgumentParser:
     cal.add_argument("--seed", type=int, default=0, help="seed of the calibration/test split")
     cal.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: all cores)")
     _rule_options(cal)
-    cal.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    gen = sub.add_parser(
+    gen = _command(
+        sub,
         "gen",
         help="generate a labelled suite of scenes and instructions (JSON lines) for bt-vla eval",
         description="Build N cases procedurally from scenario templates (the bundled ones, or --templates): "
         "objects, colours, sizes, positions, distractors, clutter, unreachable and overweight targets, low "
         "detection confidence, each with the decision the rule base must reach.",
         epilog="example:\n  bt-vla gen --n 10000 --seed 7 --out suite.jsonl",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     gen.add_argument("--n", type=int, required=True, help="how many cases")
     gen.add_argument("--seed", type=int, default=0, help="the same seed gives the same suite (default 0)")
@@ -208,9 +202,9 @@ def _parser() -> argparse.ArgumentParser:
         metavar="P",
         help="share of cases phrased with words the shipped lexicon does not know (for training a proposer)",
     )
-    gen.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    conv = sub.add_parser(
+    conv = _command(
+        sub,
         "convert",
         help="convert trees to BehaviorTree.CPP v4 XML (Groot2) and back",
         description="--to btcpp-xml: write a tree (and the subtrees it calls) as BehaviorTree.CPP v4 XML with a "
@@ -218,7 +212,6 @@ def _parser() -> argparse.ArgumentParser:
         "the result is checked like any tree (every motion under a safety decorator, a fail-safe at the end).",
         epilog="examples:\n  bt-vla convert place --to btcpp-xml --out place.xml\n"
         "  bt-vla convert place.xml --from btcpp-xml --out my_trees/",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     conv.add_argument("source", help="a tree file or bundled tree name (--to), or an XML file (--from)")
     direction = conv.add_mutually_exclusive_group(required=True)
@@ -226,22 +219,21 @@ def _parser() -> argparse.ArgumentParser:
     direction.add_argument("--from", dest="from_format", choices=("btcpp-xml",), help="read a file in this format")
     conv.add_argument("--out", metavar="PATH", help="output file (or, for several trees, a folder); default: stdout")
     conv.add_argument("--trees", metavar="DIR", help="folder of trees the subtrees come from (default: bundled)")
-    conv.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    exp = sub.add_parser(
+    exp = _command(
+        sub,
         "export",
         help="write a decision record as a ROS 2 bag (MCAP) for Foxglove or ros2 bag play",
         description="Write RECORD's instruction, decision record, planned JointTrajectory and JointState samples "
         "of the planned motion as a rosbag2 folder with MCAP storage (pip install 'bt-vla[ros]').",
         epilog='example:\n  bt-vla run "bring me the red cup" --scene tiago_far --json > record.json\n'
         "  bt-vla export record.json --bag bring   # bring/metadata.yaml and bring/bring.mcap",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     _record_options(exp)
     exp.add_argument("--bag", required=True, metavar="FOLDER", help="a new folder for the bag (out or out.mcap)")
-    exp.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    ros = sub.add_parser(
+    ros = _command(
+        sub,
         "ros2",
         help="run the decision engine as a ROS 2 node (needs a sourced ROS 2 with rclpy)",
         description="A ROS 2 node: subscribes instruction (std_msgs/String), scene (std_msgs/String, JSON) and "
@@ -250,9 +242,9 @@ def _parser() -> argparse.ArgumentParser:
         "(e.g. --ros-args -p robot:=ur5 -r instruction:=/speech/text).",
     )
     ros.add_argument("ros_args", nargs=argparse.REMAINDER, help="arguments for ROS (--ros-args ...)")
-    ros.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    tp = sub.add_parser(
+    tp = _command(
+        sub,
         "train-proposer",
         help="train the learned proposer on a labelled suite (cases with an 'intent'; bt-vla gen writes them)",
         description="Fit the learned proposer (bag of words -> task, noun, colour, destination; numpy) on SUITE "
@@ -261,14 +253,13 @@ def _parser() -> argparse.ArgumentParser:
         "  bt-vla train-proposer train.jsonl --out model.npz\n"
         '  bt-vla run "yoink the crimson beaker" --scene kitchen --policy hybrid --proposer learned '
         "--proposer-model model.npz",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     tp.add_argument("suite", help="a labelled suite whose cases carry 'intent'")
     tp.add_argument("--out", required=True, metavar="FILE.npz", help="where to save the model")
     tp.add_argument("--epochs", type=int, default=300, help="gradient steps per head (300)")
-    tp.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    sch = sub.add_parser(
+    sch = _command(
+        sub,
         "schema",
         help="print the JSON Schema of tree, scene or robot files (for YAML editors)",
         description="Print (or --out write) the JSON Schema of a file kind, for editor completion and checks, "
@@ -276,10 +267,8 @@ def _parser() -> argparse.ArgumentParser:
     )
     sch.add_argument("kind", choices=("tree", "scene", "robot"))
     sch.add_argument("--out", metavar="FILE", help="write it to FILE instead of stdout")
-    sch.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
 
-    nodes = sub.add_parser("nodes", help="list the node types trees may use, with their parameters")
-    nodes.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+    _command(sub, "nodes", help="list the node types trees may use, with their parameters")
     return p
 
 
@@ -329,6 +318,15 @@ def _proposer(args: argparse.Namespace, engine):
         args.proposer_timeout,
         os.environ.get("BT_VLA_PROPOSER_API_KEY", ""),
     )
+
+
+def _command(sub: Any, name: str, debug_help: str = argparse.SUPPRESS, **kwargs: Any) -> argparse.ArgumentParser:
+    """One subcommand: examples in its epilog keep their lines, and every command takes --debug."""
+    if "epilog" in kwargs:
+        kwargs["formatter_class"] = argparse.RawDescriptionHelpFormatter
+    parser = sub.add_parser(name, **kwargs)
+    parser.add_argument("--debug", action="store_true", help=debug_help)
+    return parser
 
 
 def _record_options(parser: argparse.ArgumentParser) -> None:
