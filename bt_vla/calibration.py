@@ -141,14 +141,19 @@ def calibrate(
     return Calibration(target, threshold, len(calibration), len(test), before=rates(test, before_sets), **after)
 
 
-def write_overlay(folder: Path, result: Calibration, suite: str) -> Path:
-    """A rule-base overlay (``--rules FOLDER``) holding the calibrated threshold."""
+def check_overlay_folder(folder: Path) -> None:
+    """Refuse, before any work, an --out that cannot hold a rule-base overlay."""
     if folder.suffix in (".yaml", ".yml"):
         raise BtVlaError(
             f"{folder}: --out takes a folder: the overlay is FOLDER/thresholds.yaml, used as --rules FOLDER"
         )
     if not folder.parent.is_dir() or (folder.exists() and not folder.is_dir()):
         raise BtVlaError(f"{folder}: --out needs a folder in an existing folder")
+
+
+def write_overlay(folder: Path, result: Calibration, suite: str) -> Path:
+    """A rule-base overlay (``--rules FOLDER``) holding the calibrated threshold."""
+    check_overlay_folder(folder)
     folder.mkdir(exist_ok=True)
     path = folder / "thresholds.yaml"
     path.write_text(

@@ -474,13 +474,19 @@ def _run(args: argparse.Namespace) -> int:
         record = decide(engine, args.instruction, scene, args.policy, proposer, events=events).record
     if log is not None:
         _append_log(log, record)
+    # one playback for the report and for --html/--view/--screenshot (meshes, timeline, commands)
+    playback, no_playback = None, None
+    if report is not None or _watching(args):
+        playback, no_playback = _prepare_playback(args, record.to_dict(), scene, engine.robot_for(scene)[0])
     if report is not None:
+        from bt_vla.playback import playback_page
         from bt_vla.report import write_report
 
         try:
-            robot, _ = engine.robot_for(scene)
-            page, missing = _playback_page_for_report(record.to_dict(), scene, robot, args)
-            write_report(report, record, engine.library, playback_page=page, playback_missing=missing)
+            if no_playback is not None:
+                print(f"bt-vla: warning: the report has no playback: {no_playback}", file=sys.stderr)
+            page = playback_page(playback) if playback is not None else None
+            write_report(report, record, engine.library, playback_page=page, playback_missing=no_playback)
             print(f"bt-vla: report written to {report}", file=sys.stderr)
         except BtVlaError as exc:  # the decision is made and printed below; a report that fails is a warning
             print(f"bt-vla: warning: {exc}", file=sys.stderr)
@@ -495,14 +501,34 @@ def _run(args: argparse.Namespace) -> int:
     _save_ik_memory(engine, args)
     if _watching(args):
         try:
-            _watch(args, record.to_dict(), scene, engine.robot_for(scene)[0])
+            if playback is None:
+                raise BtVlaError(str(no_playback))
+            _watch(args, playback)
         except BtVlaError as exc:  # the decision is made and printed; a playback that fails is a warning
             print(f"bt-vla: warning: {exc}", file=sys.stderr)
         except Exception as exc:  # a bug in the playback must not take the decision's exit code
-            if args.debug:
-                traceback.print_exc()
-            print(f"bt-vla: warning: internal error in the playback: {type(exc).__name__}: {exc}", file=sys.stderr)
+            _playback_bug(args, exc)
     return record.exit_code
+
+
+def _prepare_playback(args: argparse.Namespace, record: dict, scene, robot):
+    """(the playback, None), or (None, why there is none): after a decision a playback is never fatal."""
+    from bt_vla.playback import prepare
+    from bt_vla.progress import Progress
+
+    try:
+        return prepare(record, scene, robot, coarse=args.coarse, progress=Progress()), None
+    except BtVlaError as exc:
+        return None, str(exc)
+    except Exception as exc:  # a bug in the playback must not take the decision's exit code
+        _playback_bug(args, exc)
+        return None, f"internal error: {type(exc).__name__}: {exc}"
+
+
+def _playback_bug(args: argparse.Namespace, exc: Exception) -> None:
+    if args.debug:
+        traceback.print_exc()
+    print(f"bt-vla: warning: internal error in the playback: {type(exc).__name__}: {exc}", file=sys.stderr)
 
 
 def _watching(args: argparse.Namespace) -> bool:
@@ -529,25 +555,12 @@ def _check_playback_options(args: argparse.Namespace) -> None:
         check_zmq_url(args.meshcat_url)
 
 
-def _playback_page_for_report(record: dict, scene, robot, args: argparse.Namespace) -> tuple[str | None, str | None]:
-    """(the playback page for the report, None), or (None, why there is none)."""
-    from bt_vla.playback import playback_page, prepare
-    from bt_vla.progress import Progress
-
-    try:
-        return playback_page(prepare(record, scene, robot, coarse=args.coarse, progress=Progress())), None
-    except BtVlaError as exc:
-        print(f"bt-vla: warning: the report has no playback: {exc}", file=sys.stderr)
-        return None, str(exc)
-
-
-def _watch(args: argparse.Namespace, record: dict, scene, robot) -> None:
-    """--html and --view/--meshcat-url for run and play."""
-    from bt_vla.playback import prepare, write_html
+def _watch(args: argparse.Namespace, playback) -> None:
+    """--html, --screenshot and --view/--meshcat-url for run and play."""
+    from bt_vla.playback import write_html
     from bt_vla.progress import Progress
 
     progress = Progress()
-    playback = prepare(record, scene, robot, coarse=args.coarse, progress=progress)
     motion = f"{playback.timeline.duration_s:.1f} s of motion, {len(playback.timeline.spans)} steps"
     if args.html:
         progress.note(f"exporting {args.html} ...")
@@ -638,7 +651,10 @@ def _play(args: argparse.Namespace) -> int:
     _check_playback_options(args)
     record, scene, robot = _record_in_scene(args)
     try:
-        _watch(args, record, scene, robot)
+        from bt_vla.playback import prepare
+        from bt_vla.progress import Progress
+
+        _watch(args, prepare(record, scene, robot, coarse=args.coarse, progress=Progress()))
     except BtVlaError as exc:
         raise type(exc)(f"{args.record}: {exc}") from exc
     return 0
@@ -765,7 +781,7 @@ def _print_reliability(rel: dict) -> None:
 
 
 def _calibrate(args: argparse.Namespace) -> int:
-    from bt_vla.calibration import calibrate, points, write_overlay
+    from bt_vla.calibration import calibrate, check_overlay_folder, points, write_overlay
     from bt_vla.engine import Engine
     from bt_vla.evaluate import EngineOptions, evaluate
     from bt_vla.progress import Progress
@@ -776,10 +792,7 @@ def _calibrate(args: argparse.Namespace) -> int:
     if not 0.0 < args.calibration_fraction < 1.0:
         raise BtVlaError(f"--calibration-fraction: must be between 0 and 1, got {args.calibration_fraction}")
     out = Path(args.out)
-    if out.suffix in (".yaml", ".yml"):
-        raise BtVlaError(f"{out}: --out takes a folder: the overlay is FOLDER/thresholds.yaml, used as --rules FOLDER")
-    if not out.parent.is_dir() or (out.exists() and not out.is_dir()):
-        raise BtVlaError(f"{out}: --out needs a folder in an existing folder")
+    check_overlay_folder(out)
     cases = load_suite(args.suite)
     Engine(rules_dir=args.rules, trees_dir=args.trees)  # bad rules: refused before any work
     options = EngineOptions(rules_dir=args.rules, trees_dir=args.trees)
